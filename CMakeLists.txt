@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(geograd VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GEOGRAD_PORTABLE "Build without -march=native" OFF)
+option(GEOGRAD_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(GEOGRAD_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(GEOGRAD_BUILD_APPS "Build the geograd command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(GEOGRAD_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+include(cmake/geograd_flags.cmake)
+include(cmake/geograd_dependencies.cmake)
+
+# --- the library ---------------------------------------------------------
+file(GLOB_RECURSE GEOGRAD_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(geograd_core STATIC ${GEOGRAD_SOURCES})
+add_library(geograd::core ALIAS geograd_core)
+set_target_properties(geograd_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+target_include_directories(geograd_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_definitions(geograd_core PRIVATE GEOGRAD_VERSION="${PROJECT_VERSION}")
+target_compile_features(geograd_core PUBLIC cxx_std_17)
+target_link_libraries(geograd_core
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json geograd_build_flags)
+target_compile_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_FLAGS})
+target_link_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_LINK_FLAGS})
+
+if(GEOGRAD_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(GEOGRAD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GEOGRAD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/geograd_install.cmake)

@@ -1,0 +1,5 @@
+find_package(CLI11 REQUIRED)
+file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(geograd ${app_sources})
+target_link_libraries(geograd PRIVATE geograd::core CLI11::CLI11 nlohmann_json::nlohmann_json geograd_build_flags)
+install(TARGETS geograd RUNTIME DESTINATION bin)

@@ -1,0 +1,17 @@
+# Compiler flags. -O3 everywhere (also in Debug-less default builds), -march=native
+# unless GEOGRAD_PORTABLE. Sanitizers are a separate configuration (GEOGRAD_SANITIZE).
+add_library(geograd_build_flags INTERFACE)
+target_compile_options(geograd_build_flags INTERFACE -Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
+
+set(GEOGRAD_PUBLIC_FLAGS "")
+set(GEOGRAD_PUBLIC_LINK_FLAGS "")
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
+endif()
+if(NOT GEOGRAD_PORTABLE)
+  list(APPEND GEOGRAD_PUBLIC_FLAGS -march=native)
+endif()
+if(GEOGRAD_SANITIZE)
+  list(APPEND GEOGRAD_PUBLIC_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  list(APPEND GEOGRAD_PUBLIC_LINK_FLAGS -fsanitize=address,undefined)
+endif()

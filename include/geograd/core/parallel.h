@@ -1,0 +1,41 @@
+#pragma once
+// One parallel loop for the whole library: OpenMP with a static schedule (so a
+// given thread count always splits work the same way, which determinism needs),
+// or a plain loop when OpenMP is off or the range is too small to be worth it.
+#include <cstdint>
+#include <algorithm>
+#include <cstdlib>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace geograd {
+
+int num_threads();
+// Sets the thread count for every later parallel_for and for Eigen's GEMM.
+void set_num_threads(int n);
+// Reads GEOGRAD_NUM_THREADS if set (called once at start-up by the library).
+void init_threads_from_env();
+
+// Calls body(begin, end) on disjoint chunks of [0, n). `grain` is the smallest
+// chunk that pays for a thread; below 2*grain the loop runs serially.
+template <class Body>
+void parallel_for(int64_t n, int64_t grain, const Body& body) {
+  if (n <= 0) return;
+#ifdef _OPENMP
+  const int threads = num_threads();
+  if (threads > 1 && n >= 2 * grain && !omp_in_parallel()) {
+    const int64_t chunks = std::min<int64_t>(threads, n / grain);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int64_t c = 0; c < chunks; ++c) {
+      const int64_t begin = n * c / chunks, end = n * (c + 1) / chunks;
+      body(begin, end);
+    }
+    return;
+  }
+#endif
+  body(int64_t{0}, n);
+}
+
+}  // namespace geograd

@@ -1,0 +1,70 @@
+#pragma once
+// record(): runs an op's forward and, when grad mode is on and some input
+// requires grad, attaches an OpNode holding the op so backward can find it.
+//
+// The op pattern (one struct per op, forward and backward side by side):
+//   struct Mul {
+//     static constexpr const char* name = "mul";
+//     Tensor a, b;                                   // saved by forward
+//     Tensor forward(const Tensor& a, const Tensor& b);
+//     std::vector<Tensor> backward(const Tensor& g, Needs needs);   // one per input
+//   };
+// Every op must be listed in ops.def; record() refuses one that is not, so the
+// registry-driven gradcheck test sees every op. Forward must save its own output
+// only as out.detach() (the output owns the node: saving it attached is a cycle).
+#include <type_traits>
+#include <vector>
+
+#include "geograd/autograd/grad_mode.h"
+#include "geograd/autograd/node.h"
+
+namespace geograd {
+namespace ops {
+#define GEOGRAD_OP(T) struct T;
+#include "geograd/ops/ops.def"
+#undef GEOGRAD_OP
+}  // namespace ops
+
+template <class Op> struct is_registered_op : std::false_type {};
+#define GEOGRAD_OP(T) template <> struct is_registered_op<ops::T> : std::true_type {};
+#include "geograd/ops/ops.def"
+#undef GEOGRAD_OP
+
+namespace detail {
+inline void attach(Tensor& out, std::shared_ptr<Node> node, std::vector<std::shared_ptr<TensorImpl>> inputs) {
+  node->inputs = std::move(inputs);
+  node->out_shape = out.shape();
+  out.impl()->grad_fn = std::move(node);
+  out.impl()->requires_grad = true;
+}
+inline std::shared_ptr<TensorImpl> tracked(const Tensor& t) {
+  return t.defined() && t.requires_grad() ? t.impl() : nullptr;
+}
+}  // namespace detail
+
+template <class Op, class... Ts>
+Tensor record(Op op, const Ts&... inputs) {
+  static_assert(is_registered_op<Op>::value, "list this op in geograd/ops/ops.def");
+  const bool track = grad_enabled() && ((inputs.defined() && inputs.requires_grad()) || ...);
+  Tensor out = op.forward(inputs...);
+  if (track) detail::attach(out, std::make_shared<OpNode<Op>>(std::move(op)), {detail::tracked(inputs)...});
+  return out;
+}
+
+// For ops over a list of tensors (concat).
+template <class Op>
+Tensor record_list(Op op, const std::vector<Tensor>& inputs) {
+  static_assert(is_registered_op<Op>::value, "list this op in geograd/ops/ops.def");
+  bool track = false;
+  if (grad_enabled())
+    for (const auto& t : inputs) track = track || t.requires_grad();
+  Tensor out = op.forward(inputs);
+  if (track) {
+    std::vector<std::shared_ptr<TensorImpl>> tracked;
+    for (const auto& t : inputs) tracked.push_back(detail::tracked(t));
+    detail::attach(out, std::make_shared<OpNode<Op>>(std::move(op)), std::move(tracked));
+  }
+  return out;
+}
+
+}  // namespace geograd

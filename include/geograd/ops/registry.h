@@ -1,0 +1,16 @@
+#pragma once
+// Names of all registered ops, in ops.def order.
+#include <array>
+
+#include "geograd/ops/ops.h"
+
+namespace geograd {
+
+inline constexpr const char* registered_op_names[] = {
+#define GEOGRAD_OP(T) ops::T::name,
+#include "geograd/ops/ops.def"
+#undef GEOGRAD_OP
+};
+inline constexpr size_t num_registered_ops = sizeof(registered_op_names) / sizeof(registered_op_names[0]);
+
+}  // namespace geograd

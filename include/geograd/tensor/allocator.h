@@ -1,0 +1,24 @@
+#pragma once
+// Caching allocator for tensor buffers. Blocks are 64-byte aligned and rounded up
+// to size classes (four per power of two); a freed block goes back on its class's
+// free list and the next request of that class reuses it, so a training loop in
+// steady state asks the kernel for no fresh pages. Memory is returned only by
+// release_cached().
+#include <cstddef>
+#include <cstdint>
+
+namespace geograd {
+
+void* cached_alloc(size_t bytes);
+void cached_free(void* p, size_t bytes);
+
+struct AllocatorStats {
+  int64_t live_bytes = 0;     // held by tensors now
+  int64_t cached_bytes = 0;   // parked on free lists
+  int64_t system_allocs = 0;  // blocks ever obtained from the system
+  int64_t cache_hits = 0;
+};
+AllocatorStats allocator_stats();
+void release_cached();  // hand every parked block back to the system
+
+}  // namespace geograd

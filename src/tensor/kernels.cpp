@@ -1,0 +1,148 @@
+#include "geograd/tensor/kernels.h"
+
+#include <Eigen/Core>
+
+namespace geograd::kernels {
+
+namespace {
+// Strides of a contiguous tensor of this shape.
+std::array<int64_t, Shape::kMaxRank> contiguous_strides(const Shape& s) {
+  std::array<int64_t, Shape::kMaxRank> st{};
+  int64_t stride = 1;
+  for (int i = s.rank() - 1; i >= 0; --i) {
+    st[i] = stride;
+    stride *= s[i];
+  }
+  return st;
+}
+}  // namespace
+
+Tensor sum_to(const Tensor& g, const Shape& shape) {
+  if (g.shape() == shape) return g;
+  return dispatch_floating(g.dtype(), "sum_to", [&](auto zero) {
+    using T = decltype(zero);
+    Tensor out = Tensor::zeros(shape, g.dtype());
+    const Shape& gs = g.shape();
+    const T* pg = g.data<T>();
+    T* po = out.data<T>();
+    const int r = gs.rank();
+    if (r == 0) return out;  // target is a scalar too
+    const auto so = broadcast_strides(shape, gs);
+    const int64_t inner = gs[r - 1], rows = gs.numel() / inner;
+    const int64_t step = so[r - 1];
+    // Serial over rows: each output element sums its inputs in a fixed order.
+    for (int64_t row = 0; row < rows; ++row) {
+      int64_t rem = row, off = 0;
+      for (int d = r - 2; d >= 0; --d) {
+        off += (rem % gs[d]) * so[d];
+        rem /= gs[d];
+      }
+      const T* src = pg + row * inner;
+      T* dst = po + off;
+      if (step == 0) {
+        T s = 0;
+        for (int64_t i = 0; i < inner; ++i) s += src[i];
+        dst[0] += s;
+      } else {
+        for (int64_t i = 0; i < inner; ++i) dst[i] += src[i];
+      }
+    }
+    return out;
+  });
+}
+
+void add_inplace(Tensor& acc, const Tensor& g) { axpy_inplace(acc, 1.0, g); }
+
+void axpy_inplace(Tensor& acc, double alpha, const Tensor& g) {
+  GEOGRAD_CHECK_SHAPE(acc.shape() == g.shape() && acc.dtype() == g.dtype(), "accumulate: ",
+                      g.shape().str(), " into ", acc.shape().str());
+  dispatch_floating(acc.dtype(), "accumulate", [&](auto zero) {
+    using T = decltype(zero);
+    T* a = acc.data<T>();
+    const T* b = g.data<T>();
+    const T s = static_cast<T>(alpha);
+    parallel_for(acc.numel(), kElementwiseGrain, [&](int64_t i0, int64_t i1) {
+      for (int64_t i = i0; i < i1; ++i) a[i] += s * b[i];
+    });
+  });
+}
+
+template <class T>
+void gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alpha, const T* a, int64_t lda,
+          const T* b, int64_t ldb, T beta, T* c, int64_t ldc) {
+  using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using Stride = Eigen::OuterStride<>;
+  using ConstMap = Eigen::Map<const Mat, 0, Stride>;
+  Eigen::Map<Mat, 0, Stride> C(c, m, n, Stride(ldc));
+  if (m == 0 || n == 0) return;
+  if (k == 0) {
+    if (beta == T(0)) C.setZero(); else C *= beta;
+    return;
+  }
+  ConstMap A(a, trans_a ? k : m, trans_a ? m : k, Stride(lda));
+  ConstMap B(b, trans_b ? n : k, trans_b ? k : n, Stride(ldb));
+  auto run = [&](const auto& opA, const auto& opB) {
+    if (beta == T(0)) {
+      C.noalias() = alpha * opA * opB;
+    } else {
+      if (beta != T(1)) C *= beta;
+      C.noalias() += alpha * opA * opB;
+    }
+  };
+  if (!trans_a && !trans_b) run(A, B);
+  else if (trans_a && !trans_b) run(A.transpose(), B);
+  else if (!trans_a && trans_b) run(A, B.transpose());
+  else run(A.transpose(), B.transpose());
+}
+
+template void gemm<float>(bool, bool, int64_t, int64_t, int64_t, float, const float*, int64_t, const float*,
+                          int64_t, float, float*, int64_t);
+template void gemm<double>(bool, bool, int64_t, int64_t, int64_t, double, const double*, int64_t,
+                           const double*, int64_t, double, double*, int64_t);
+
+Tensor permute_copy(const Tensor& x, const std::vector<int>& perm) {
+  const Shape& xs = x.shape();
+  const int r = xs.rank();
+  GEOGRAD_CHECK_SHAPE(static_cast<int>(perm.size()) == r, "permute: ", perm.size(),
+                      " dims given for a tensor of shape ", xs.str());
+  std::vector<int64_t> od(r);
+  std::vector<bool> seen(r, false);
+  for (int i = 0; i < r; ++i) {
+    const int p = xs.normalize_dim(perm[i]);
+    GEOGRAD_CHECK_SHAPE(!seen[p], "permute: dimension ", p, " repeated");
+    seen[p] = true;
+    od[i] = xs[p];
+  }
+  const Shape os(od);
+  Tensor out = Tensor::empty(os, x.dtype());
+  const auto xst = contiguous_strides(xs);
+  std::array<int64_t, Shape::kMaxRank> src_stride{};  // stride in x of each output dim
+  for (int i = 0; i < r; ++i) src_stride[i] = xst[xs.normalize_dim(perm[i])];
+  const size_t esize = dtype_size(x.dtype());
+  const char* src = static_cast<const char*>(x.raw_data());
+  char* dst = static_cast<char*>(out.raw_data());
+  const int64_t n = os.numel();
+  if (n == 0) return out;
+  const int64_t inner = r ? os[r - 1] : 1, rows = n / inner;
+  const int64_t inner_stride = r ? src_stride[r - 1] : 0;
+  auto copy_rows = [&](auto elem) {
+    using E = decltype(elem);
+    const E* s = reinterpret_cast<const E*>(src);
+    E* d = reinterpret_cast<E*>(dst);
+    parallel_for(rows, std::max<int64_t>(1, kElementwiseGrain / inner), [&](int64_t r0, int64_t r1) {
+      for (int64_t row = r0; row < r1; ++row) {
+        int64_t rem = row, off = 0;
+        for (int dd = r - 2; dd >= 0; --dd) {
+          off += (rem % os[dd]) * src_stride[dd];
+          rem /= os[dd];
+        }
+        E* o = d + row * inner;
+        for (int64_t i = 0; i < inner; ++i) o[i] = s[off + i * inner_stride];
+      }
+    });
+  };
+  if (esize == 4) copy_rows(int32_t{}); else copy_rows(int64_t{});
+  return out;
+}
+
+}  // namespace geograd::kernels

@@ -1,0 +1,31 @@
+# One test executable per module folder (tests/<module>/*.cpp), found by glob
+# so adding a test file needs no edit here. ctest discovers the individual tests.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(GEOGRAD_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
+set(GEOGRAD_REPO_DATA "${PROJECT_SOURCE_DIR}/data")
+get_filename_component(GEOGRAD_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${test_dirs})
+  if(NOT IS_DIRECTORY ${dir})
+    continue()
+  endif()
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  get_filename_component(module ${dir} NAME)
+  set(target geograd_${module}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE geograd::core GTest::gtest GTest::gtest_main geograd_build_flags)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    GEOGRAD_TEST_DATA="${GEOGRAD_TEST_DATA}"
+    GEOGRAD_REPO_DATA="${GEOGRAD_REPO_DATA}"
+    GEOGRAD_SHARED_DATA="${GEOGRAD_SHARED_DATA}"
+    GEOGRAD_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_precompile_headers(${target} PRIVATE <vector> <string> <gtest/gtest.h>)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+endforeach()

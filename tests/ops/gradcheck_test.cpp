@@ -1,0 +1,39 @@
+// Finite-difference gradcheck for every op in the registry (ops.def). A registered
+// op without a case here fails RegistryIsCovered, so no op slips in untested.
+// Composites are checked too, since a composite is only as right as its parts.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "geograd/autograd/gradcheck.h"
+#include "geograd/core/random.h"
+#include "geograd/ops/registry.h"
+#include "ops/gradcheck_cases.h"
+
+using namespace geograd;
+using namespace geograd::testing;
+
+TEST(Gradcheck, RegistryIsCovered) {
+  std::set<std::string> cased;
+  for (const auto& c : op_cases()) cased.insert(c.op);
+  for (const char* name : registered_op_names)
+    EXPECT_TRUE(cased.count(name)) << "registered op '" << name << "' has no gradcheck case";
+  std::set<std::string> names(std::begin(registered_op_names), std::end(registered_op_names));
+  EXPECT_EQ(names.size(), num_registered_ops) << "two ops share a name";
+  for (const auto& c : op_cases())
+    EXPECT_TRUE(names.count(c.op) || c.composite) << "case '" << c.label << "' names unknown op '" << c.op << "'";
+}
+
+class OpGradcheck : public ::testing::TestWithParam<GradCase> {};
+
+TEST_P(OpGradcheck, MatchesFiniteDifferences) {
+  const GradCase& c = GetParam();
+  manual_seed(42);
+  std::vector<Tensor> inputs = c.make_inputs();
+  const GradcheckResult r = gradcheck(c.fn, inputs, c.options);
+  EXPECT_TRUE(r.ok) << c.label << ": " << r.message;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllOps, OpGradcheck, ::testing::ValuesIn(op_cases()),
+                         [](const ::testing::TestParamInfo<GradCase>& info) { return info.param.label; });
