@@ -58,6 +58,25 @@ void set_grad_enabled(bool on) { g_grad_enabled = on; }
 Node::Node() { g_nodes_created.fetch_add(1, std::memory_order_relaxed); }
 int64_t Node::total_created() { return g_nodes_created.load(); }
 
+void Node::teardown_inputs() {
+  thread_local std::vector<std::shared_ptr<Node>>* pending = nullptr;
+  std::vector<std::shared_ptr<Node>> local;
+  const bool outermost = pending == nullptr;
+  if (outermost) pending = &local;
+  for (auto& in : inputs)
+    if (in && in.use_count() == 1 && in->grad_fn && in->grad_fn.use_count() == 1)
+      pending->push_back(std::move(in->grad_fn));
+  inputs.clear();
+  if (outermost) {
+    while (!local.empty()) {
+      std::shared_ptr<Node> n = std::move(local.back());
+      local.pop_back();
+      n.reset();  // its destructor appends its own inputs to `local`
+    }
+    pending = nullptr;
+  }
+}
+
 void Tensor::backward(const Tensor& seed) const {
   GEOGRAD_CHECK(defined(), "backward() on an undefined tensor");
   GEOGRAD_CHECK(requires_grad() || impl_->grad_fn,

@@ -45,12 +45,21 @@ class Node {
 
  protected:
   virtual void drop_saved() = 0;
+  // Drops the links to the inputs without recursing down long chains: a node
+  // whose last owner is this one is handed to the outermost teardown on this
+  // thread, which destroys the chain in a loop (deep graphs would overflow the
+  // stack through nested destructors otherwise).
+  void teardown_inputs();
 };
 
 template <class Op>
 class OpNode final : public Node {
  public:
   explicit OpNode(Op op) : op_(std::move(op)) {}
+  ~OpNode() override {
+    drop_saved();  // saved inputs are also in `inputs`, so this frees no chain
+    teardown_inputs();
+  }
   const char* name() const override { return Op::name; }
   std::vector<Tensor> backward(const Tensor& grad_out, Needs needs) override {
     return op_.backward(grad_out, needs);
