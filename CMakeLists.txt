@@ -14,6 +14,7 @@ option(GEOGRAD_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(GEOGRAD_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(GEOGRAD_BUILD_APPS "Build the geograd command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(GEOGRAD_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(GEOGRAD_INSTALL "Add the install rules (find_package(geograd CONFIG) support)" ${PROJECT_IS_TOP_LEVEL})
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -35,7 +36,7 @@ target_compile_definitions(geograd_core PRIVATE GEOGRAD_VERSION="${PROJECT_VERSI
 target_compile_features(geograd_core PUBLIC cxx_std_17)
 target_link_libraries(geograd_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json geograd_build_flags)
+  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json $<BUILD_INTERFACE:geograd_build_flags>)
 target_compile_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_FLAGS})
 target_link_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_LINK_FLAGS})
 
@@ -45,9 +46,12 @@ endif()
 if(GEOGRAD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(tests/consumer)  # CMake-script tests: no test executable of their own
 endif()
 if(GEOGRAD_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-include(cmake/geograd_install.cmake)
+if(GEOGRAD_INSTALL)
+  include(cmake/geograd_install.cmake)
+endif()

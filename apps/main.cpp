@@ -1,6 +1,86 @@
-#include <CLI/CLI.hpp>
+// geograd: one binary, one subcommand per file (apps/cmd_*.cpp, listed in
+// apps/commands.def). main() wires the global flags, parses, runs the chosen
+// subcommand and turns every failure into an exit code (see cli.h).
+#include <algorithm>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "geograd/core/build_info.h"
+#include "geograd/core/parallel.h"
+
+namespace geograd::cli {
+#define GEOGRAD_COMMAND(name) Command add_##name##_command(CLI::App& app, const Globals& globals);
+#include "commands.def"
+#undef GEOGRAD_COMMAND
+}  // namespace geograd::cli
+
+namespace {
+
+using namespace geograd::cli;
+
+std::string version_text() {
+  const auto info = geograd::build_info();
+  std::string s = "geograd " + info.front().second + "\nbuilt with:";
+  for (size_t i = 1; i < info.size(); ++i) {
+    std::string name = info[i].first;
+    name.resize(std::max<size_t>(name.size() + 1, 10), ' ');
+    s += "\n  " + name + info[i].second;
+  }
+  return s;
+}
+
+const char* const kFooter =
+    "Exit codes:\n"
+    "  0  success\n"
+    "  1  runtime failure (bad or missing file, shape mismatch, ...): one line\n"
+    "     'geograd: error: <message>' on stderr\n"
+    "  2  usage error (unknown flag, missing argument, bad value)\n"
+    "Results go to stdout; logs and progress go to stderr.";
+
+// Error messages are printed on one line, whatever the library put in them.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"geograd"};
-  CLI11_PARSE(app, argc, argv);
-  return 0;
+  CLI::App app{"geograd: geometric deep learning on the CPU", "geograd"};
+  Globals globals;
+  app.set_version_flag("--version", version_text, "Print the versions of geograd and the libraries it was built with");
+  app.add_option("--threads", globals.threads, "Worker threads (default: GEOGRAD_NUM_THREADS, else all cores)")
+      ->check(CLI::Range(1, 4096));
+  app.add_flag("-q,--quiet", globals.quiet, "No logs or progress on stderr");
+  app.require_subcommand(1);
+  app.fallthrough();  // global flags may come after the subcommand
+  app.footer(kFooter);
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return "geograd: usage error: " + one_line(e.what()) + "\nRun 'geograd --help' for usage.\n";
+  });
+
+  const std::vector<Command> commands = {
+#define GEOGRAD_COMMAND(name) add_##name##_command(app, globals),
+#include "commands.def"
+#undef GEOGRAD_COMMAND
+  };
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version arrive here too, with exit code 0 (printed on stdout).
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  try {
+    if (globals.threads > 0) geograd::set_num_threads(globals.threads);
+    for (const Command& c : commands)
+      if (*c.app) c.run();
+    return kExitOk;
+  } catch (const std::exception& e) {
+    std::cerr << "geograd: error: " << one_line(e.what()) << "\n";
+    return kExitFailure;
+  }
 }

@@ -1,8 +1,19 @@
-# Every dependency comes from a Debian bookworm package (scripts/setup-debian.sh).
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenMP REQUIRED)
-find_package(OpenMesh REQUIRED)
-find_package(nlohmann_json 3.10 REQUIRED)
+# The one list of geograd's dependencies, all Debian bookworm packages
+# (scripts/setup-debian.sh). Each entry is the argument list of a find_package call.
+# The build finds them here; cmake/geograd_install.cmake writes the same list into
+# the installed geograd-config.cmake, because a consumer of the static library
+# also needs the PRIVATE ones at link time. A new dependency is one line here.
+set(GEOGRAD_DEPENDENCIES
+  "Eigen3 3.4 NO_MODULE"
+  "OpenMP"
+  "OpenMesh"
+  "nlohmann_json 3.10")
+
+foreach(dep IN LISTS GEOGRAD_DEPENDENCIES)
+  separate_arguments(dep_args UNIX_COMMAND "${dep}")
+  find_package(${dep_args} REQUIRED)
+endforeach()
+
 if(NOT TARGET OpenMeshCore)
   message(FATAL_ERROR "OpenMesh found but its OpenMeshCore target is missing")
 endif()

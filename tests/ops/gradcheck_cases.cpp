@@ -24,6 +24,11 @@ const std::vector<GradCase>& op_cases() {
     std::vector<GradCase> v;
     add_elementwise_cases(v);
     add_linalg_shape_reduce_cases(v);
+    add_index_cases(v);
+    add_neighbor_cases(v);
+    add_norm_cases(v);
+    add_loss_cases(v);
+    add_mesh_cases(v);
     return v;
   }();
   return cases;

@@ -27,5 +27,10 @@ Tensor away_from_zero(const Shape& s);  // |x| in [0.2, 1], random sign
 // Case files register through these (one per op family).
 void add_elementwise_cases(std::vector<GradCase>& out);
 void add_linalg_shape_reduce_cases(std::vector<GradCase>& out);
+void add_index_cases(std::vector<GradCase>& out);
+void add_neighbor_cases(std::vector<GradCase>& out);
+void add_norm_cases(std::vector<GradCase>& out);
+void add_loss_cases(std::vector<GradCase>& out);
+void add_mesh_cases(std::vector<GradCase>& out);  // tests/ops/mesh_cases.cpp
 
 }  // namespace geograd::testing

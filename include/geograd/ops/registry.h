@@ -3,6 +3,9 @@
 #include <array>
 
 #include "geograd/ops/ops.h"
+// Registered ops declared outside ops/, next to the layers that use them.
+#include "geograd/mesh/mesh_conv.h"
+#include "geograd/mesh/mesh_pool.h"
 
 namespace geograd {
 

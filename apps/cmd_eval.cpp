@@ -1,0 +1,65 @@
+// geograd eval --model MODEL --data DIR [--split test] [--json]: accuracy on a
+// dataset split; for segmentation the reference's soft, area-weighted edge
+// accuracy (the `accuracy` key), hard edge accuracy and hard per-face accuracy.
+#include <filesystem>
+#include <memory>
+#include <ostream>
+
+#include "cli.h"
+#include "geograd/mesh/dataset.h"
+#include "geograd/models/meshcnn/evaluate.h"
+#include "geograd/models/meshcnn/model_file.h"
+
+namespace geograd::cli {
+
+Command add_eval_command(CLI::App& app, const Globals& globals) {
+  struct Options {
+    std::string model, data, split = "test", cache;
+    int batch = 16;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("eval", "Measure a trained model's accuracy on a dataset split");
+  sub->add_option("--model", opt->model, "A checkpoint (.safetensors)")->required();
+  sub->add_option("--data", opt->data, "Dataset root (MeshCNN layout)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--split", opt->split, "Which split")->check(CLI::IsMember({"train", "test"}));
+  sub->add_option("--batch", opt->batch, "Meshes per batch")->check(CLI::PositiveNumber);
+  sub->add_option("--cache", opt->cache, "Where packed soft labels are unpacked (default: the system temp dir)");
+  sub->add_flag("--json", opt->json, "Print the result as JSON");
+  return {sub, [opt] {
+            using namespace models::meshcnn;
+            MeshModel model = load_model(opt->model);
+            const NetConfig& c = model.net->config();
+            const std::string cache = opt->cache.empty() ? std::filesystem::temp_directory_path().string() : opt->cache;
+            const mesh::MeshDataset listing = c.task == TaskKind::Classification
+                                                  ? mesh::list_classification(opt->data, opt->split)
+                                                  : mesh::list_segmentation(opt->data, opt->split,
+                                                                            mesh::unpack_sseg(opt->data, cache));
+            GEOGRAD_CHECK(listing.classes == model.class_names, opt->data, " has other classes than the model ",
+                          opt->model, " was trained on");
+            const MeshSplit split(listing, c, model.stats);
+            const EvalResult r = evaluate(*model.net, split, opt->batch);
+            const bool seg = c.task == TaskKind::Segmentation;
+            if (opt->json) {
+              nlohmann::ordered_json j = {{"model", opt->model}, {"data", opt->data}, {"split", opt->split},
+                                          {"task", seg ? "segmentation" : "classification"},
+                                          {"meshes", r.meshes}, {"accuracy", r.accuracy}};
+              if (seg) {
+                if (r.has_soft) j["soft_accuracy"] = r.soft_accuracy;
+                j["edge_accuracy"] = r.edge_accuracy;
+                j["face_accuracy"] = r.face_accuracy;
+              }
+              print_json(j);
+              return;
+            }
+            out() << opt->split << " split of " << opt->data << ": " << r.meshes << " meshes\n";
+            if (!seg) {
+              out() << "accuracy " << r.accuracy << "\n";
+              return;
+            }
+            if (r.has_soft) out() << "soft edge accuracy (area-weighted, MeshCNN's metric) " << r.soft_accuracy << "\n";
+            out() << "hard edge accuracy " << r.edge_accuracy << "\nhard face accuracy " << r.face_accuracy << "\n";
+          }};
+}
+
+}  // namespace geograd::cli

@@ -1,0 +1,64 @@
+// geograd segment --model MODEL INPUT --out OUT.ply [--json]: per-edge and
+// per-face labels of a mesh, a coloured PLY (faces coloured by label) and, beside
+// it, OUT.eseg with one label per edge in MeshCNN's edge order (label values as
+// in the training data's .eseg files).
+#include <filesystem>
+#include <memory>
+#include <ostream>
+
+#include "cli.h"
+#include "geograd/io/atomic_file.h"
+#include "geograd/io/mesh_write.h"
+#include "geograd/models/meshcnn/inference.h"
+
+namespace geograd::cli {
+
+Command add_segment_command(CLI::App& app, const Globals& globals) {
+  struct Options {
+    std::string model, input, out;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("segment", "Segment a mesh with a trained model");
+  sub->add_option("--model", opt->model, "A segmentation checkpoint (.safetensors)")->required();
+  sub->add_option("input", opt->input, "Mesh file (.obj .off .ply .stl)")->required();
+  sub->add_option("--out", opt->out, "Coloured mesh to write (.ply); labels go to the same name with .eseg")
+      ->required();
+  sub->add_flag("--json", opt->json, "Print labels, counts and the colour legend as JSON");
+  return {sub, [opt, &globals] {
+            models::meshcnn::MeshModel model = models::meshcnn::load_model(opt->model);
+            const models::meshcnn::Segmentation s = models::meshcnn::segment(model, opt->input);
+            std::vector<io::Rgb> colors;
+            for (int32_t l : s.face_labels) colors.push_back(io::label_color(l));
+            io::write_colored_ply(opt->out, s.vertices, s.faces, colors);
+            const std::string eseg = std::filesystem::path(opt->out).replace_extension(".eseg").string();
+            std::string lines;
+            for (int32_t l : s.edge_labels) lines += model.class_names[l] + "\n";
+            io::write_file_atomically(eseg, lines);
+
+            const size_t C = model.class_names.size();
+            std::vector<int64_t> face_count(C, 0), edge_count(C, 0);
+            for (int32_t l : s.face_labels) ++face_count[l];
+            for (int32_t l : s.edge_labels) ++edge_count[l];
+            if (opt->json) {
+              nlohmann::ordered_json legend = nlohmann::ordered_json::array();
+              for (size_t c = 0; c < C; ++c)
+                legend.push_back({{"label", model.class_names[c]}, {"color", io::color_hex(io::label_color(c))},
+                                  {"faces", face_count[c]}, {"edges", edge_count[c]}});
+              std::vector<std::string> edge_names, face_names;
+              for (int32_t l : s.edge_labels) edge_names.push_back(model.class_names[l]);
+              for (int32_t l : s.face_labels) face_names.push_back(model.class_names[l]);
+              print_json({{"file", opt->input}, {"ply", opt->out}, {"eseg", eseg}, {"legend", legend},
+                          {"edge_labels", edge_names}, {"face_labels", face_names}});
+              return;
+            }
+            out() << opt->input << ": " << s.faces.size() / 3 << " faces, " << s.edge_labels.size() << " edges\n";
+            out() << "label  colour   faces  edges\n";
+            for (size_t c = 0; c < C; ++c)
+              out() << model.class_names[c] << "      " << io::color_hex(io::label_color(c)) << "  " << face_count[c]
+                    << "  " << edge_count[c] << "\n";
+            log(globals) << "wrote " << opt->out << " and " << eseg << "\n";
+          }};
+}
+
+}  // namespace geograd::cli

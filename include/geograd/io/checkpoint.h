@@ -1,0 +1,45 @@
+#pragma once
+// Checkpoints: a Module's parameters and buffers (PyTorch state_dict names, e.g.
+// "down.0.conv.weight") in one safetensors file, with everything needed to rebuild
+// and run the model in __metadata__. Metadata is a string map, so structured
+// values are JSON text:
+//   architecture     "meshcnn_cls"
+//   config           the architecture's configuration, a JSON object as text
+//   class_names      JSON array of strings
+//   normalization    JSON object of number arrays, e.g. {"mean": [..], "std": [..]}
+//   seed             decimal integer
+//   geograd_version  the writer's version (filled in by save_checkpoint)
+// Any other metadata is kept in CheckpointInfo::extra, so PyTorch-written files
+// and future keys survive a load/save cycle.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "geograd/nn/module.h"
+
+namespace geograd::io {
+
+struct CheckpointInfo {
+  std::string architecture;
+  std::string config_json = "{}";
+  std::vector<std::string> class_names;
+  std::map<std::string, std::vector<double>> normalization;
+  uint64_t seed = 0;
+  std::string geograd_version;  // as read; save_checkpoint writes the running version
+  std::map<std::string, std::string> extra;
+};
+
+// Writes model.state() and `info` atomically. Throws IoError (e.g. config_json that
+// is not a JSON object, or an `extra` key that shadows one of the keys above).
+void save_checkpoint(const std::string& path, const nn::Module& model, const CheckpointInfo& info);
+
+// Loads every tensor into `model` (strict: a missing or unexpected tensor, or a
+// shape mismatch, throws IoError naming the file and the tensor, and leaves the
+// model unchanged) and returns the metadata.
+CheckpointInfo load_checkpoint(const std::string& path, nn::Module& model);
+
+// The metadata alone (reads only the header).
+CheckpointInfo read_checkpoint_info(const std::string& path);
+
+}  // namespace geograd::io

@@ -1,0 +1,78 @@
+#pragma once
+// MeshCNN datasets in memory: every mesh prepared once (features normalised with
+// the training statistics, level-0 topology, labels), training meshes with a
+// fixed number of augmented variants built on first use (the reference's 20
+// cached variants, variant 0 clean) or fresh draws every epoch, and batching
+// into the (B, ninput_edges, 5) tensors the networks take.
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "geograd/mesh/dataset.h"
+#include "geograd/mesh/feature_stats.h"
+#include "geograd/mesh/mesh_topology.h"
+#include "geograd/mesh/meshcnn_prepare.h"
+#include "geograd/models/meshcnn/config.h"
+
+namespace geograd::models::meshcnn {
+
+// One prepared variant of a mesh.
+struct MeshInput {
+  mesh::MeshTopology topology;
+  std::vector<float> features;     // ninput_edges x 5, normalised (padding = -mean/std)
+  int64_t num_edges = 0;
+};
+
+struct MeshExample {
+  std::string name, path;
+  int32_t label = -1;                // classification: class index
+  std::vector<int32_t> edge_labels;  // segmentation: E hard labels
+  std::vector<uint8_t> soft_labels;  // segmentation: E x soft_columns, 1 where the soft label is > 0 (empty without sseg)
+  int64_t soft_columns = 0;
+  std::vector<double> edge_areas;    // E, summing to 1 on closed meshes
+  std::vector<int32_t> face_edges;   // F x 3 edge ids of each face (for per-face labels)
+  MeshInput clean;
+};
+
+// Reads and prepares one mesh file with the network's feature mode.
+mesh::PreparedMesh prepare_for(const std::string& path, const NetConfig& config, const mesh::AugmentOptions& augment = {},
+                               Rng* rng = nullptr);
+// The network input of a prepared mesh: features normalised with `stats` and padded.
+MeshInput make_input(const mesh::PreparedMesh& prepared, const mesh::FeatureStats& stats);
+// Both steps at once.
+MeshInput prepare_input(const std::string& path, const NetConfig& config, const mesh::FeatureStats& stats,
+                        const mesh::AugmentOptions& augment = {}, Rng* rng = nullptr);
+// F x 3 edge ids of the faces of a prepared mesh (edges (v0v1), (v1v2), (v2v0)).
+std::vector<int32_t> face_edge_ids(const mesh::EdgeMesh& mesh);
+
+class MeshSplit {
+ public:
+  // Prepares every sample of `listing` (in parallel). Segmentation needs .eseg
+  // files (and .seseg for soft accuracy); a mesh whose label count differs from
+  // its edge count is an error naming both files.
+  MeshSplit(const mesh::MeshDataset& listing, const NetConfig& config, const mesh::FeatureStats& stats);
+  int64_t size() const { return static_cast<int64_t>(examples_.size()); }
+  const MeshExample& operator[](int64_t i) const { return examples_[i]; }
+  const std::vector<MeshExample>& examples() const { return examples_; }
+
+  // The variant a training step uses: with num_aug > 1, one of num_aug cached
+  // variants drawn by (seed, epoch, i) (0 is the clean mesh); with fresh = true a
+  // new augmentation each epoch. Safe to call for distinct i in parallel.
+  const MeshInput& training_variant(int64_t i, int epoch, const TrainRecipe& recipe, uint64_t seed, bool fresh);
+
+ private:
+  NetConfig config_;
+  mesh::FeatureStats stats_;
+  std::vector<MeshExample> examples_;
+  std::vector<std::vector<MeshInput>> cache_;  // per mesh, num_aug slots (empty = not built)
+  std::vector<MeshInput> fresh_;               // per mesh, the current epoch's fresh variant
+};
+
+struct MeshBatch {
+  Tensor x;                                 // (B, ninput_edges, 5) float32
+  std::vector<mesh::MeshTopology> meshes;   // level 0
+};
+MeshBatch make_batch(const std::vector<const MeshInput*>& inputs, int64_t ninput_edges);
+
+}  // namespace geograd::models::meshcnn

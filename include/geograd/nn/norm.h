@@ -1,0 +1,67 @@
+#pragma once
+// Normalisation layers on channels-last features (channels are the last dim), with
+// torch's parameter and buffer names so checkpoints map onto PyTorch's:
+//   BatchNorm     x (N, C) or (B, N, C): torch's BatchNorm1d/2d (the same thing
+//                 channels-last). weight, bias (C); buffers running_mean,
+//                 running_var (C) and num_batches_tracked (int64 scalar).
+//   GroupNorm     x (B, N, C): weight, bias (C).
+//   InstanceNorm  x (B, N, C): per (sample, channel) over N; affine off by
+//                 default as in torch (running statistics are not supported).
+//   LayerNorm     x (..., D) over the last dim: weight, bias (D).
+#include <optional>
+
+#include "geograd/nn/module.h"
+
+namespace geograd::nn {
+
+struct BatchNormOptions {
+  double eps = 1e-5;
+  // Weight of the new batch in the running statistics; nullopt = cumulative
+  // average over all batches seen (torch's momentum=None).
+  std::optional<double> momentum = 0.1;
+  bool affine = true;
+  bool track_running_stats = true;  // false: batch statistics in eval too
+};
+
+class BatchNorm : public Layer {
+ public:
+  explicit BatchNorm(int64_t num_features, const BatchNormOptions& options = {});
+  Tensor forward(const Tensor& x) override;
+
+  int64_t num_features;
+  BatchNormOptions options;
+  Tensor weight, bias;                                          // undefined without affine
+  Tensor running_mean, running_var, num_batches_tracked;        // undefined without tracking
+};
+
+class GroupNorm : public Layer {
+ public:
+  GroupNorm(int64_t num_groups, int64_t num_channels, double eps = 1e-5, bool affine = true);
+  Tensor forward(const Tensor& x) override;
+
+  int64_t num_groups, num_channels;
+  double eps;
+  Tensor weight, bias;
+};
+
+class InstanceNorm : public Layer {
+ public:
+  explicit InstanceNorm(int64_t num_features, double eps = 1e-5, bool affine = false);
+  Tensor forward(const Tensor& x) override;
+
+  int64_t num_features;
+  double eps;
+  Tensor weight, bias;
+};
+
+class LayerNorm : public Layer {
+ public:
+  explicit LayerNorm(int64_t normalized_size, double eps = 1e-5, bool elementwise_affine = true);
+  Tensor forward(const Tensor& x) override;
+
+  int64_t normalized_size;
+  double eps;
+  Tensor weight, bias;
+};
+
+}  // namespace geograd::nn

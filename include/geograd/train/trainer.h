@@ -1,0 +1,70 @@
+#pragma once
+// The training loop every model family shares: shuffled mini-batches from our own
+// generator, optimiser and schedule steps, evaluation on the test split after each
+// epoch, progress on stderr, and next to the checkpoint MODEL.safetensors:
+//   MODEL.safetensors          best test accuracy so far
+//   MODEL.last.safetensors     the latest epoch (what --resume continues from)
+//   MODEL.metrics.jsonl        one JSON object per epoch
+//   MODEL.curves.svg           loss and accuracy curves
+// A task supplies the model-specific parts (batching, loss, metrics, checkpoint
+// metadata) through the Task interface.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "geograd/optim/optimizer.h"
+#include "geograd/optim/scheduler.h"
+
+namespace geograd::train {
+
+// Sums over one batch (the trainer divides).
+struct StepResult {
+  double loss_sum = 0;  // loss x number of examples (or of counted elements)
+  int64_t correct = 0;  // for the running training accuracy
+  int64_t count = 0;    // what loss_sum and correct are counted over
+};
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual int64_t num_train() const = 0;
+  // Forward and backward on these training examples (grads are zeroed before and
+  // the optimiser steps after, by the trainer). `epoch` counts from 1.
+  virtual StepResult train_batch(const std::vector<int64_t>& indices, int epoch) = 0;
+  // Metrics on the test split; "accuracy" (a fraction) picks the best checkpoint.
+  virtual std::map<std::string, double> evaluate() = 0;
+  // Writes the model with its metadata; `extra` is added to the metadata.
+  virtual void save(const std::string& path, const std::map<std::string, std::string>& extra) = 0;
+};
+
+struct TrainerOptions {
+  int epochs = 1;
+  int batch_size = 16;
+  uint64_t seed = 0;
+  std::string out_path;  // MODEL.safetensors; empty = write nothing
+  bool quiet = false;
+};
+
+struct EpochRecord {
+  int epoch = 0;
+  double lr = 0, loss = 0, train_accuracy = 0, seconds = 0;
+  std::map<std::string, double> test;  // from Task::evaluate
+};
+
+struct TrainSummary {
+  std::vector<EpochRecord> epochs;
+  int best_epoch = 0;
+  double best_accuracy = 0;
+  double total_seconds = 0;
+  const EpochRecord& last() const { return epochs.back(); }
+};
+
+// Paths of the files written beside `out_path`.
+std::string last_checkpoint_path(const std::string& out_path);
+std::string metrics_path(const std::string& out_path);
+std::string curves_path(const std::string& out_path);
+
+TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& scheduler, const TrainerOptions& options);
+
+}  // namespace geograd::train

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Builds geograd and runs the whole test suite.
+#   bash scripts/test.sh              Release build in build/
+#   bash scripts/test.sh --sanitize   ASan + UBSan build in build-asan/
+# Exits non-zero if anything fails; ctest's last lines give the test count.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="$root/build"
+config=(-DCMAKE_BUILD_TYPE=Release)
+case "${1:-}" in
+  "") ;;
+  --sanitize)
+    build="$root/build-asan"
+    # -O1 -g and no -DNDEBUG: readable stack traces, GEOGRAD_ASSERT checked, tests still quick.
+    config=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DGEOGRAD_SANITIZE=ON)
+    export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:check_initialization_order=1}"
+    export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+    ;;
+  *) echo "usage: bash scripts/test.sh [--sanitize]" >&2; exit 2 ;;
+esac
+
+bash "$root/scripts/setup-debian.sh"
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S "$root" -B "$build" -G Ninja "${config[@]}" "${launcher[@]}"
+cmake --build "$build" -j"$(nproc)"
+cd "$build"
+ctest --output-on-failure -j2

@@ -1,0 +1,104 @@
+// Mesh reading entry points: format dispatch, the checks common to every
+// format, and the polygon -> triangle step.
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+
+#include "mesh_io_detail.h"
+
+namespace geograd::io {
+
+namespace detail {
+
+std::string read_file_bytes(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) fail(path, "no such file");
+  if (std::filesystem::is_directory(status)) fail(path, "is a directory, not a mesh file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot be opened for reading");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) fail(path, "read error");
+  if (bytes.empty()) fail(path, "is empty");
+  return bytes;
+}
+
+}  // namespace detail
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// Holds for every parser's output; the parsers report the precise location of a
+// violation themselves, this is the net under them.
+void check_soup(const PolygonSoup& s) {
+  using detail::fail;
+  if (s.num_faces() <= 0) fail(s.source, "has no faces");
+  const int64_t nv = s.num_vertices();
+  for (int64_t f = 0; f < s.num_faces(); ++f) {
+    if (s.corners(f) < 3) fail(s.source, "face ", f, " has ", s.corners(f), " corners (a face needs at least 3)");
+  }
+  for (int32_t i : s.face_indices) {
+    if (i < 0 || i >= nv) fail(s.source, "vertex index ", i, " is out of range (", nv, " vertices)");
+  }
+  for (int64_t v = 0; v < nv; ++v) {
+    if (!detail::finite3(&s.vertices[3 * v])) fail(s.source, "vertex ", v, " has a NaN or infinite coordinate");
+  }
+}
+
+}  // namespace
+
+PolygonSoup read_polygons(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  PolygonSoup soup;
+  if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl") {
+    const std::string bytes = detail::read_file_bytes(path);
+    if (ext == ".obj") soup = detail::parse_obj(bytes, path);
+    if (ext == ".off") soup = detail::parse_off(bytes, path);
+    if (ext == ".ply") soup = detail::parse_ply(bytes, path);
+    if (ext == ".stl") soup = detail::parse_stl(bytes, path);
+  } else {
+    detail::fail(path, "unknown mesh format '", ext, "' (expected .obj, .off, .ply or .stl)");
+  }
+  soup.source = path;
+  check_soup(soup);
+  return soup;
+}
+
+TriangleSoup triangulate(PolygonSoup soup, PolygonPolicy policy) {
+  TriangleSoup out;
+  out.source = std::move(soup.source);
+  out.vertices = std::move(soup.vertices);
+  int64_t polygons = 0;
+  out.faces.reserve(3 * static_cast<size_t>(soup.num_faces()));
+  for (int64_t f = 0; f < soup.num_faces(); ++f) {
+    const int32_t* c = soup.face_indices.data() + soup.face_offsets[f];
+    const int64_t k = soup.corners(f);
+    if (k > 3) {
+      if (policy == PolygonPolicy::Reject) {
+        detail::fail(out.source, "face ", f, " has ", k,
+                     " corners; MeshCNN needs triangles (triangulate the mesh first, or read it with "
+                     "PolygonPolicy::FanTriangulate)");
+      }
+      ++polygons;
+    }
+    for (int64_t i = 1; i + 1 < k; ++i) out.faces.insert(out.faces.end(), {c[0], c[i], c[i + 1]});
+  }
+  if (polygons > 0) {
+    out.warnings.push_back(::geograd::detail::concat(out.source, ": ", polygons,
+                                          " faces with more than 3 corners were split into triangles (fan from "
+                                          "their first corner)"));
+  }
+  return out;
+}
+
+TriangleSoup read_mesh(const std::string& path, const MeshReadOptions& options) {
+  return triangulate(read_polygons(path), options.polygons);
+}
+
+}  // namespace geograd::io

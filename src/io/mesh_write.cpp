@@ -1,0 +1,54 @@
+#include "geograd/io/mesh_write.h"
+
+#include <cstdio>
+#include <ostream>
+
+#include "geograd/core/error.h"
+#include "geograd/io/atomic_file.h"
+
+namespace geograd::io {
+
+namespace {
+// Tableau-like palette: neighbouring labels differ strongly.
+constexpr Rgb kPalette[] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
+                            {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207},
+                            {174, 199, 232}, {255, 187, 120}};
+}  // namespace
+
+Rgb label_color(int64_t label) {
+  const int64_t n = sizeof(kPalette) / sizeof(kPalette[0]);
+  return kPalette[((label % n) + n) % n];
+}
+
+std::string color_hex(const Rgb& c) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c[0], c[1], c[2]);
+  return buf;
+}
+
+void write_colored_ply(const std::string& path, const std::vector<double>& vertices, const std::vector<int32_t>& faces,
+                       const std::vector<Rgb>& face_colors) {
+  GEOGRAD_CHECK_AS(IoError, vertices.size() % 3 == 0 && faces.size() % 3 == 0 && face_colors.size() * 3 == faces.size(),
+                   path, ": ", faces.size() / 3, " faces but ", face_colors.size(), " face colours");
+  const size_t V = vertices.size() / 3, F = faces.size() / 3;
+  for (int32_t v : faces) GEOGRAD_CHECK_AS(IoError, v >= 0 && static_cast<size_t>(v) < V, path, ": face index ", v, " out of range");
+  write_atomically(path, [&](std::ostream& out) {
+    out << "ply\nformat ascii 1.0\ncomment written by geograd\nelement vertex " << V
+        << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << F
+        << "\nproperty list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+           "end_header\n";
+    char buf[96];
+    for (size_t i = 0; i < V; ++i) {
+      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", vertices[3 * i], vertices[3 * i + 1], vertices[3 * i + 2]);
+      out << buf;
+    }
+    for (size_t f = 0; f < F; ++f) {
+      const Rgb& c = face_colors[f];
+      std::snprintf(buf, sizeof buf, "3 %d %d %d %u %u %u\n", faces[3 * f], faces[3 * f + 1], faces[3 * f + 2], c[0], c[1],
+                    c[2]);
+      out << buf;
+    }
+  });
+}
+
+}  // namespace geograd::io

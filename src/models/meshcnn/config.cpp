@@ -1,0 +1,132 @@
+#include "geograd/models/meshcnn/config.h"
+
+#include <nlohmann/json.hpp>
+
+#include "geograd/core/error.h"
+
+namespace geograd::models::meshcnn {
+
+namespace {
+Preset classification(std::string name, std::string dataset, std::vector<int64_t> pool_res) {
+  Preset p;
+  p.name = std::move(name);
+  p.dataset = std::move(dataset);
+  p.summary = "MeshCNN classifier (mconvnet), reference scripts/" + p.dataset + "/train.sh";
+  p.net.task = TaskKind::Classification;
+  p.net.ninput_edges = 750;
+  p.net.ncf = {64, 128, 256, 256};
+  p.net.pool_res = std::move(pool_res);
+  p.net.resblocks = 1;
+  p.net.norm = NormKind::Group;
+  p.recipe.batch_size = 16;
+  p.recipe.lr = 2e-4;
+  p.recipe.niter = 100;
+  p.recipe.niter_decay = 100;
+  p.recipe.augment.flip_edges = 0.2;
+  p.recipe.augment.slide_verts = 0.2;
+  return p;
+}
+
+Preset segmentation(std::string name, std::string dataset, int64_t ninput, std::vector<int64_t> pool_res,
+                    double slide) {
+  Preset p;
+  p.name = std::move(name);
+  p.dataset = std::move(dataset);
+  p.summary = "MeshCNN segmentation U-Net (meshunet), reference settings for " + p.dataset;
+  p.net.task = TaskKind::Segmentation;
+  p.net.ninput_edges = ninput;
+  p.net.ncf = {32, 64, 128, 256};
+  p.net.pool_res = std::move(pool_res);
+  p.net.resblocks = 3;
+  p.recipe.batch_size = 12;
+  p.recipe.lr = 1e-3;
+  p.recipe.niter = 100;
+  p.recipe.niter_decay = 100;  // the reference's default is 500; its author reports ~30 epochs suffice (#24)
+  p.recipe.augment.slide_verts = slide;
+  return p;
+}
+}  // namespace
+
+const std::vector<Preset>& presets() {
+  static const std::vector<Preset> all = {
+      classification("shrec_16", "shrec_16", {600, 450, 300, 180}),
+      classification("cubes", "cubes", {600, 450, 300, 210}),
+      segmentation("human_seg", "human_seg", 2280, {1800, 1350, 600}, 0.2),
+      segmentation("coseg_aliens", "coseg_aliens", 2280, {1800, 1350, 600}, 0.2),
+      segmentation("coseg_vases", "coseg_vases", 1500, {1050, 600, 300}, 0.0),
+      segmentation("coseg_chairs", "coseg_chairs", 1500, {1050, 600, 300}, 0.0),
+  };
+  return all;
+}
+
+const Preset& find_preset(const std::string& name) {
+  std::string known;
+  for (const Preset& p : presets()) {
+    if (p.name == name) return p;
+    known += (known.empty() ? "" : ", ") + p.name;
+  }
+  throw Error("unknown preset '" + name + "' (known: " + known + ")");
+}
+
+namespace {
+const char* task_name(TaskKind t) { return t == TaskKind::Classification ? "classification" : "segmentation"; }
+const char* norm_name(NormKind n) { return n == NormKind::Group ? "group" : n == NormKind::Batch ? "batch" : "none"; }
+const char* pool_mode_name(mesh::PoolMode m) { return m == mesh::PoolMode::parity ? "parity" : "exact"; }
+}  // namespace
+
+std::string to_json(const NetConfig& c) {
+  nlohmann::json j = {{"task", task_name(c.task)},
+                      {"ninput_edges", c.ninput_edges},
+                      {"ncf", c.ncf},
+                      {"pool_res", c.pool_res},
+                      {"resblocks", c.resblocks},
+                      {"norm", norm_name(c.norm)},
+                      {"num_groups", c.num_groups},
+                      {"fc_n", c.fc_n},
+                      {"nclasses", c.nclasses},
+                      {"feature_mode", mesh::feature_mode_name(c.feature_mode)},
+                      {"pool_mode", pool_mode_name(c.pool_mode)}};
+  return j.dump();
+}
+
+NetConfig net_config_from_json(const std::string& text) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const std::exception& e) {
+    throw Error(std::string("MeshCNN config is not valid JSON: ") + e.what());
+  }
+  NetConfig c;
+  auto field = [&](const char* key) -> const nlohmann::json& {
+    GEOGRAD_CHECK(j.contains(key), "MeshCNN config lacks the field '", key, "'");
+    return j.at(key);
+  };
+  try {
+    const std::string task = field("task").get<std::string>();
+    GEOGRAD_CHECK(task == "classification" || task == "segmentation", "MeshCNN config: unknown task '", task, "'");
+    c.task = task == "classification" ? TaskKind::Classification : TaskKind::Segmentation;
+    c.ninput_edges = field("ninput_edges").get<int64_t>();
+    c.ncf = field("ncf").get<std::vector<int64_t>>();
+    c.pool_res = field("pool_res").get<std::vector<int64_t>>();
+    c.resblocks = field("resblocks").get<int>();
+    const std::string norm = field("norm").get<std::string>();
+    GEOGRAD_CHECK(norm == "group" || norm == "batch" || norm == "none", "MeshCNN config: unknown norm '", norm, "'");
+    c.norm = norm == "group" ? NormKind::Group : norm == "batch" ? NormKind::Batch : NormKind::None;
+    c.num_groups = field("num_groups").get<int>();
+    c.fc_n = field("fc_n").get<int64_t>();
+    c.nclasses = field("nclasses").get<int64_t>();
+    c.feature_mode = mesh::parse_feature_mode(field("feature_mode").get<std::string>());
+    const std::string pool = field("pool_mode").get<std::string>();
+    GEOGRAD_CHECK(pool == "parity" || pool == "exact", "MeshCNN config: unknown pool_mode '", pool, "'");
+    c.pool_mode = pool == "parity" ? mesh::PoolMode::parity : mesh::PoolMode::exact;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("MeshCNN config has a field of the wrong type: ") + e.what());
+  }
+  GEOGRAD_CHECK(c.nclasses >= 2, "MeshCNN config: nclasses must be at least 2, got ", c.nclasses);
+  const size_t levels = c.task == TaskKind::Classification ? c.ncf.size() : c.ncf.size() - 1;
+  GEOGRAD_CHECK(!c.ncf.empty() && c.pool_res.size() == levels, "MeshCNN config: ", c.ncf.size(),
+                " channel widths need ", levels, " pooling resolutions, got ", c.pool_res.size());
+  return c;
+}
+
+}  // namespace geograd::models::meshcnn

@@ -1,0 +1,129 @@
+#include "geograd/models/meshcnn/data.h"
+
+#include <cstring>
+#include <unordered_map>
+
+#include "geograd/core/parallel.h"
+#include "geograd/mesh/meshcnn_prepare.h"
+
+namespace geograd::models::meshcnn {
+
+mesh::PreparedMesh prepare_for(const std::string& path, const NetConfig& config, const mesh::AugmentOptions& augment,
+                           Rng* rng) {
+  mesh::PrepareOptions opt;
+  opt.mode = config.feature_mode;
+  opt.augment = augment;
+  return mesh::prepare_mesh(path, opt, rng);
+}
+
+MeshInput make_input(const mesh::PreparedMesh& prepared, const mesh::FeatureStats& stats) {
+  MeshInput in;
+  in.num_edges = prepared.num_edges();
+  in.features = mesh::normalize_features(prepared.features, stats, prepared.mesh.source);
+  in.topology = mesh::make_topology(prepared.mesh);
+  return in;
+}
+
+MeshInput prepare_input(const std::string& path, const NetConfig& config, const mesh::FeatureStats& stats,
+                        const mesh::AugmentOptions& augment, Rng* rng) {
+  return make_input(prepare_for(path, config, augment, rng), stats);
+}
+
+std::vector<int32_t> face_edge_ids(const mesh::EdgeMesh& m) {
+  std::unordered_map<int64_t, int32_t> id;
+  const int64_t V = m.num_vertices();
+  auto key = [V](int64_t a, int64_t b) { return a < b ? a * V + b : b * V + a; };
+  for (int64_t e = 0; e < m.num_edges(); ++e) id[key(m.edges[2 * e], m.edges[2 * e + 1])] = static_cast<int32_t>(e);
+  std::vector<int32_t> out(m.faces.size());
+  for (int64_t f = 0; f < m.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto it = id.find(key(m.faces[3 * f + k], m.faces[3 * f + (k + 1) % 3]));
+      GEOGRAD_CHECK(it != id.end(), m.source, ": face ", f, " has a side that is not an edge");
+      out[3 * f + k] = it->second;
+    }
+  return out;
+}
+
+namespace {
+MeshExample prepare_example(const mesh::MeshSample& s, const mesh::MeshDataset& listing, const NetConfig& config,
+                            const mesh::FeatureStats& stats) {
+  const mesh::PreparedMesh prepared = prepare_for(s.mesh_path, config);
+  MeshExample ex;
+  ex.name = s.name;
+  ex.path = s.mesh_path;
+  ex.label = s.label;
+  ex.clean = make_input(prepared, stats);
+  ex.edge_areas = prepared.mesh.edge_areas;
+  if (config.task == TaskKind::Segmentation) {
+    ex.face_edges = face_edge_ids(prepared.mesh);
+    ex.edge_labels = mesh::read_eseg(s.seg_path, listing.label_offset, listing.num_classes());
+    GEOGRAD_CHECK(static_cast<int64_t>(ex.edge_labels.size()) == ex.clean.num_edges, s.seg_path, " has ",
+                  ex.edge_labels.size(), " labels but ", s.mesh_path, " has ", ex.clean.num_edges, " edges");
+    if (!s.sseg_path.empty()) {
+      int64_t columns = 0;
+      const std::vector<float> soft = mesh::read_seseg(s.sseg_path, columns);
+      GEOGRAD_CHECK(static_cast<int64_t>(soft.size()) == ex.clean.num_edges * columns, s.sseg_path, " has ",
+                    soft.size() / std::max<int64_t>(columns, 1), " rows but ", s.mesh_path, " has ",
+                    ex.clean.num_edges, " edges");
+      ex.soft_columns = columns;
+      ex.soft_labels.resize(soft.size());
+      for (size_t i = 0; i < soft.size(); ++i) ex.soft_labels[i] = soft[i] > 0;
+    }
+  }
+  return ex;
+}
+}  // namespace
+
+MeshSplit::MeshSplit(const mesh::MeshDataset& listing, const NetConfig& config, const mesh::FeatureStats& stats)
+    : config_(config), stats_(stats), examples_(listing.samples.size()), cache_(listing.samples.size()),
+      fresh_(listing.samples.size()) {
+  std::vector<std::string> errors(examples_.size());
+  parallel_for(size(), 1, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) {
+      try {
+        examples_[i] = prepare_example(listing.samples[i], listing, config, stats);
+      } catch (const std::exception& ex) {
+        errors[i] = ex.what();
+      }
+    }
+  });
+  for (const std::string& err : errors) GEOGRAD_CHECK(err.empty(), err);
+}
+
+const MeshInput& MeshSplit::training_variant(int64_t i, int epoch, const TrainRecipe& recipe, uint64_t seed,
+                                             bool fresh) {
+  if (!recipe.augment.any()) return examples_[i].clean;
+  const uint64_t mesh_seed = hash_draw(seed, static_cast<uint64_t>(i));
+  if (fresh) {
+    Rng rng(hash_draw(mesh_seed, static_cast<uint64_t>(epoch)));
+    fresh_[i] = prepare_input(examples_[i].path, config_, stats_, recipe.augment, &rng);
+    return fresh_[i];
+  }
+  if (recipe.num_aug <= 1) return examples_[i].clean;
+  const int k = static_cast<int>(hash_draw(mesh_seed ^ 0xa5a5a5a5ull, static_cast<uint64_t>(epoch)) % recipe.num_aug);
+  if (k == 0) return examples_[i].clean;
+  std::vector<MeshInput>& slots = cache_[i];
+  if (slots.empty()) slots.resize(recipe.num_aug);
+  if (slots[k].features.empty()) {
+    Rng rng(hash_draw(mesh_seed, static_cast<uint64_t>(k)));
+    slots[k] = prepare_input(examples_[i].path, config_, stats_, recipe.augment, &rng);
+  }
+  return slots[k];
+}
+
+MeshBatch make_batch(const std::vector<const MeshInput*>& inputs, int64_t ninput_edges) {
+  const int64_t B = static_cast<int64_t>(inputs.size());
+  MeshBatch batch;
+  batch.x = Tensor::empty({B, ninput_edges, mesh::kEdgeFeatureChannels});
+  float* dst = batch.x.data<float>();
+  const size_t per_mesh = static_cast<size_t>(ninput_edges) * mesh::kEdgeFeatureChannels;
+  for (int64_t b = 0; b < B; ++b) {
+    GEOGRAD_CHECK(inputs[b]->features.size() == per_mesh, inputs[b]->topology.source, ": features were prepared for ",
+                  inputs[b]->features.size() / mesh::kEdgeFeatureChannels, " edges, the batch has ", ninput_edges);
+    std::memcpy(dst + b * per_mesh, inputs[b]->features.data(), per_mesh * sizeof(float));
+    batch.meshes.push_back(inputs[b]->topology);
+  }
+  return batch;
+}
+
+}  // namespace geograd::models::meshcnn

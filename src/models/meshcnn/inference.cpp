@@ -1,0 +1,84 @@
+#include "geograd/models/meshcnn/inference.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "geograd/core/error.h"
+#include "geograd/core/parallel.h"
+#include "geograd/models/meshcnn/evaluate.h"
+
+namespace geograd::models::meshcnn {
+
+namespace fs = std::filesystem;
+
+std::vector<Classification> classify(MeshModel& model, const std::vector<std::string>& paths, int batch_size) {
+  const NetConfig& c = model.net->config();
+  GEOGRAD_CHECK(c.task == TaskKind::Classification, "this model segments meshes; use `geograd segment`");
+  std::vector<MeshInput> inputs(paths.size());
+  std::vector<std::string> errors(paths.size());
+  parallel_for(static_cast<int64_t>(paths.size()), 1, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) try {
+        inputs[i] = prepare_input(paths[i], c, model.stats);
+      } catch (const std::exception& ex) {
+        errors[i] = ex.what();
+      }
+  });
+  for (const std::string& err : errors) GEOGRAD_CHECK(err.empty(), err);
+  std::vector<const MeshInput*> ptrs;
+  for (const MeshInput& in : inputs) ptrs.push_back(&in);
+  const Tensor probs = predict(*model.net, ptrs, batch_size);
+  std::vector<Classification> out(paths.size());
+  for (size_t i = 0; i < paths.size(); ++i) {
+    const float* p = probs.data<float>() + i * c.nclasses;
+    out[i].path = paths[i];
+    out[i].probabilities.assign(p, p + c.nclasses);
+    out[i].label = static_cast<int32_t>(std::max_element(p, p + c.nclasses) - p);
+  }
+  return out;
+}
+
+Segmentation segment(MeshModel& model, const std::string& path) {
+  const NetConfig& c = model.net->config();
+  GEOGRAD_CHECK(c.task == TaskKind::Segmentation, "this model classifies meshes; use `geograd classify`");
+  const mesh::PreparedMesh prepared = prepare_for(path, c);
+  const MeshInput input = make_input(prepared, model.stats);
+  const Tensor probs = predict(*model.net, {&input}, 1);
+  const int64_t E = input.num_edges, C = c.nclasses;
+  Segmentation s;
+  s.path = path;
+  s.vertices = prepared.mesh.vertices;
+  s.faces = prepared.mesh.faces;
+  s.edge_probabilities.assign(probs.data<float>(), probs.data<float>() + E * C);
+  s.edge_labels.resize(E);
+  for (int64_t e = 0; e < E; ++e) {
+    const float* p = s.edge_probabilities.data() + e * C;
+    s.edge_labels[e] = static_cast<int32_t>(std::max_element(p, p + C) - p);
+  }
+  s.face_labels = face_predictions(s.edge_probabilities.data(), C, face_edge_ids(prepared.mesh));
+  return s;
+}
+
+std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inputs) {
+  auto is_mesh = [](const fs::path& p) {
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    return ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
+  };
+  std::vector<std::string> out;
+  for (const std::string& in : inputs) {
+    GEOGRAD_CHECK_AS(IoError, fs::exists(in), in, ": no such file or directory");
+    if (!fs::is_directory(in)) {
+      out.push_back(in);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const auto& entry : fs::recursive_directory_iterator(in))
+      if (entry.is_regular_file() && is_mesh(entry.path())) found.push_back(entry.path().string());
+    GEOGRAD_CHECK_AS(IoError, !found.empty(), in, ": no mesh files (.obj .off .ply .stl) in this directory");
+    std::sort(found.begin(), found.end());
+    out.insert(out.end(), found.begin(), found.end());
+  }
+  return out;
+}
+
+}  // namespace geograd::models::meshcnn

@@ -1,0 +1,160 @@
+#include "geograd/models/meshcnn/train.h"
+
+#include <filesystem>
+
+#include "geograd/core/parallel.h"
+#include "geograd/models/meshcnn/evaluate.h"
+#include "geograd/models/meshcnn/model_file.h"
+#include "geograd/ops/ops.h"
+#include "geograd/optim/adam.h"
+
+namespace geograd::models::meshcnn {
+
+namespace {
+
+class MeshCnnTask : public train::Task {
+ public:
+  MeshCnnTask(MeshModel& model, MeshSplit& train, MeshSplit& test, const TrainRecipe& recipe, uint64_t seed,
+              bool fresh)
+      : model_(model), train_(train), test_(test), recipe_(recipe), seed_(seed), fresh_(fresh) {}
+
+  int64_t num_train() const override { return train_.size(); }
+
+  train::StepResult train_batch(const std::vector<int64_t>& idx, int epoch) override {
+    const NetConfig& c = model_.net->config();
+    std::vector<const MeshInput*> inputs(idx.size());
+    parallel_for(static_cast<int64_t>(idx.size()), 1, [&](int64_t b, int64_t e) {
+      for (int64_t i = b; i < e; ++i) inputs[i] = &train_.training_variant(idx[i], epoch, recipe_, seed_, fresh_);
+    });
+    const MeshBatch batch = make_batch(inputs, c.ninput_edges);
+    const Tensor target = targets(idx);
+    model_.net->train();
+    const Tensor logits = model_.net->forward(batch.x, batch.meshes);
+    CrossEntropyOptions ce;
+    ce.ignore_index = -1;
+    const Tensor loss = cross_entropy(logits, target, ce);
+    loss.backward();
+    return tally(logits, target, loss.item());
+  }
+
+  std::map<std::string, double> evaluate() override {
+    const EvalResult r = meshcnn::evaluate(*model_.net, test_, recipe_.batch_size);
+    if (model_.net->config().task == TaskKind::Classification) return {{"accuracy", r.accuracy}};
+    return {{"accuracy", r.accuracy}, {"edge_accuracy", r.edge_accuracy}, {"face_accuracy", r.face_accuracy}};
+  }
+
+  void save(const std::string& path, const std::map<std::string, std::string>& extra) override {
+    save_model(path, model_, extra);
+  }
+
+ private:
+  // (B) class ids, or (B, ninput_edges) edge labels with -1 on padding.
+  Tensor targets(const std::vector<int64_t>& idx) const {
+    const NetConfig& c = model_.net->config();
+    const int64_t B = static_cast<int64_t>(idx.size());
+    if (c.task == TaskKind::Classification) {
+      Tensor t = Tensor::empty({B}, DType::I32);
+      for (int64_t b = 0; b < B; ++b) t.data<int32_t>()[b] = train_[idx[b]].label;
+      return t;
+    }
+    Tensor t = Tensor::full({B, c.ninput_edges}, -1, DType::I32);
+    for (int64_t b = 0; b < B; ++b) {
+      const std::vector<int32_t>& l = train_[idx[b]].edge_labels;
+      std::copy(l.begin(), l.end(), t.data<int32_t>() + b * c.ninput_edges);
+    }
+    return t;
+  }
+
+  // Loss sum and correct count over the labelled rows (meshes or edges).
+  static train::StepResult tally(const Tensor& logits, const Tensor& target, double mean_loss) {
+    const int64_t C = logits.size(-1), rows = logits.numel() / C;
+    const float* p = logits.data<float>();
+    const int32_t* t = target.data<int32_t>();
+    train::StepResult r;
+    for (int64_t i = 0; i < rows; ++i) {
+      if (t[i] < 0) continue;
+      ++r.count;
+      r.correct += std::max_element(p + i * C, p + (i + 1) * C) - (p + i * C) == t[i];
+    }
+    r.loss_sum = mean_loss * r.count;
+    return r;
+  }
+
+  MeshModel& model_;
+  MeshSplit& train_;
+  MeshSplit& test_;
+  TrainRecipe recipe_;
+  uint64_t seed_;
+  bool fresh_;
+};
+
+mesh::MeshDataset list_split(const NetConfig& net, const std::string& root, const std::string& split,
+                             const std::string& cache_dir) {
+  if (net.task == TaskKind::Classification) return mesh::list_classification(root, split);
+  return mesh::list_segmentation(root, split, mesh::unpack_sseg(root, cache_dir));
+}
+
+std::vector<std::string> paths_of(const mesh::MeshDataset& d) {
+  std::vector<std::string> p;
+  for (const mesh::MeshSample& s : d.samples) p.push_back(s.mesh_path);
+  return p;
+}
+}  // namespace
+
+train::TrainSummary train_meshcnn(const TrainRequest& req) {
+  const Preset& preset = find_preset(req.preset);
+  NetConfig net = preset.net;
+  net.feature_mode = req.feature_mode;
+  net.pool_mode = req.pool_mode;
+  TrainRecipe recipe = preset.recipe;
+  if (req.epochs) {
+    GEOGRAD_CHECK(*req.epochs >= 1, "--epochs must be at least 1");
+    recipe.niter = (*req.epochs + 1) / 2;
+    recipe.niter_decay = *req.epochs - recipe.niter;
+  }
+  if (req.batch_size) recipe.batch_size = *req.batch_size;
+  if (req.lr) recipe.lr = *req.lr;
+  if (req.num_aug) recipe.num_aug = *req.num_aug;
+  const std::string cache_dir = !req.cache_dir.empty() ? req.cache_dir
+                                : req.out_path.empty() ? std::filesystem::temp_directory_path().string()
+                                                       : std::filesystem::absolute(req.out_path).parent_path().string();
+
+  const mesh::MeshDataset train_list = list_split(net, req.data_dir, "train", cache_dir);
+  const mesh::MeshDataset test_list = list_split(net, req.data_dir, "test", cache_dir);
+  GEOGRAD_CHECK(!train_list.samples.empty(), req.data_dir, ": no training meshes found");
+  net.nclasses = train_list.num_classes();
+
+  MeshModel model;
+  model.class_names = train_list.classes;
+  model.stats = mesh::compute_feature_stats(paths_of(train_list), net.ninput_edges, net.feature_mode);
+  manual_seed(req.seed);
+  model.net = make_network(net);
+  model.info.seed = req.seed;
+  MeshSplit train_split(train_list, net, model.stats);
+  MeshSplit test_split(test_list, net, model.stats);
+
+  optim::AdamOptions adam;
+  adam.lr = recipe.lr;
+  optim::Adam optimizer(model.net->parameters(), adam);
+  optim::LrScheduler scheduler(optimizer, optim::meshcnn_linear_decay(recipe.niter, recipe.niter_decay));
+  if (!req.resume_path.empty()) {
+    MeshModel resumed = load_model(req.resume_path);
+    GEOGRAD_CHECK(to_json(resumed.net->config()) == to_json(net), req.resume_path,
+                  " was trained with another configuration than this run");
+    model.net->load_state(resumed.net->state());
+    const auto epoch = resumed.info.extra.find("epoch");
+    GEOGRAD_CHECK(epoch != resumed.info.extra.end(), req.resume_path, " does not record its epoch");
+    scheduler.set_epoch(std::stoll(epoch->second));
+  }
+
+  MeshCnnTask task(model, train_split, test_split, recipe, req.seed, req.fresh_augment);
+  train::TrainerOptions opt;
+  opt.epochs = recipe.epochs();
+  opt.batch_size = recipe.batch_size;
+  opt.seed = req.seed;
+  opt.out_path = req.out_path;
+  opt.quiet = req.quiet;
+  return train::fit(task, optimizer, scheduler, opt);
+}
+
+}  // namespace geograd::models::meshcnn

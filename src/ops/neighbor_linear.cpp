@@ -1,0 +1,147 @@
+#include "geograd/ops/neighbor_linear.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "geograd/core/parallel.h"
+#include "geograd/tensor/kernels.h"
+#include "index_util.h"
+
+namespace geograd::ops {
+
+namespace {
+// Rows per block: a block of `width` columns takes about 128 KiB (well inside L2
+// next to the packed GEMM panels), between 32 and 512 rows.
+int64_t block_rows(int64_t width, size_t esize) {
+  static const int64_t kb = getenv("GL_KB") ? atoi(getenv("GL_KB")) : 128;
+  static const int64_t mx = getenv("GL_MAX") ? atoi(getenv("GL_MAX")) : 512;
+  return std::clamp<int64_t>((kb << 10) / std::max<int64_t>(1, width * static_cast<int64_t>(esize)), 32, mx);
+  return std::clamp<int64_t>((int64_t{128} << 10) / std::max<int64_t>(1, width * static_cast<int64_t>(esize)), 32, 512);
+}
+
+// A per-thread buffer that only grows: no allocation per block or per call.
+template <class T>
+T* scratch(size_t n) {
+  thread_local std::vector<T> buf;
+  if (buf.size() < n) buf.resize(n);
+  return buf.data();
+}
+
+std::string str(const Tensor& t) { return t.defined() ? t.shape().str() : "undefined"; }
+}  // namespace
+
+Tensor GatherLinear::forward(const Tensor& input, const Tensor& neighbours, const Tensor& weight, const Tensor& bias) {
+  GEOGRAD_CHECK_SHAPE(input.defined() && input.dim() == 2, "gather_linear: x must be (N, C), got ", str(input));
+  GEOGRAD_CHECK_SHAPE(neighbours.defined() && neighbours.dim() == 2, "gather_linear: nbr must be (M, K), got ",
+                      str(neighbours));
+  const int64_t N = input.size(0), C = input.size(1), M = neighbours.size(0), K = neighbours.size(1), KC = K * C;
+  GEOGRAD_CHECK_SHAPE(weight.defined() && weight.dim() == 2 && weight.size(1) == KC, "gather_linear: weight ",
+                      str(weight), " must be (Cout, K*C = ", KC, ") for x ", input.shape().str(), " and nbr ",
+                      neighbours.shape().str());
+  GEOGRAD_CHECK_SHAPE(weight.dtype() == input.dtype(), "gather_linear: x is ", dtype_name(input.dtype()),
+                      ", weight is ", dtype_name(weight.dtype()));
+  const int64_t Cout = weight.size(0);
+  has_bias = bias.defined();
+  GEOGRAD_CHECK_SHAPE(!has_bias || (bias.dim() == 1 && bias.size(0) == Cout && bias.dtype() == input.dtype()),
+                      "gather_linear: bias ", str(bias), " must be (", Cout, ") ", dtype_name(input.dtype()));
+  detail::check_indices(neighbours, N, "gather_linear (nbr: rows of x " + input.shape().str() + ")", true);
+  x = input, nbr = neighbours, w = weight;
+
+  Tensor out = Tensor::empty(Shape{M, Cout}, x.dtype());
+  dispatch_floating(x.dtype(), name, [&](auto zero) {
+    using T = decltype(zero);
+    const T *px = x.data<T>(), *pw = w.data<T>(), *pb = has_bias ? bias.data<T>() : nullptr;
+    const int32_t* pn = nbr.data<int32_t>();
+    T* po = out.data<T>();
+    const int64_t R = block_rows(KC, sizeof(T)), blocks = (M + R - 1) / R;
+    parallel_for(blocks, 1, [&](int64_t b0, int64_t b1) {
+      T* buf = scratch<T>(static_cast<size_t>(R * KC));
+      for (int64_t blk = b0; blk < b1; ++blk) {
+        const int64_t m0 = blk * R, rows = std::min(M, m0 + R) - m0;
+        for (int64_t r = 0; r < rows; ++r)
+          for (int64_t k = 0; k < K; ++k) {
+            const int32_t src = pn[(m0 + r) * K + k];
+            T* dst = buf + r * KC + k * C;
+            if (src < 0) std::fill(dst, dst + C, T(0));
+            else std::copy(px + src * C, px + (src + 1) * C, dst);
+          }
+        T beta = T(0);
+        if (pb) {
+          for (int64_t r = 0; r < rows; ++r) std::copy(pb, pb + Cout, po + (m0 + r) * Cout);
+          beta = T(1);
+        }
+        kernels::gemm<T>(false, true, rows, Cout, KC, T(1), buf, KC, pw, KC, beta, po + m0 * Cout, Cout);
+      }
+    });
+  });
+  return out;
+}
+
+std::vector<Tensor> GatherLinear::backward(const Tensor& g, Needs need) {
+  const int64_t N = x.size(0), C = x.size(1), M = nbr.size(0), K = nbr.size(1), KC = K * C, Cout = w.size(0);
+  const int64_t KO = K * Cout;
+  Tensor gx, gw, gb;
+  if (has_bias && need[3]) gb = kernels::sum_to(g, Shape{Cout});
+  if (!need[0] && !need[2]) return {gx, Tensor(), gw, gb};
+
+  const int32_t* pn = nbr.data<int32_t>();
+  // Bucket (n, k) holds the entries e = m * K + k with nbr[m, k] == n, ascending m.
+  const auto rev = detail::ReverseIndex::build_keyed(M * K, N * K, [pn, K](int64_t e) {
+    return pn[e] < 0 ? int64_t{-1} : int64_t{pn[e]} * K + e % K;
+  });
+  dispatch_floating(x.dtype(), name, [&](auto zero) {
+    using T = decltype(zero);
+    const T *pg = g.data<T>(), *px = x.data<T>(), *pw = w.data<T>();
+    // wr (K*Cout, C): row k*Cout + o is W_k's row o, so dX = G wr is one GEMM.
+    Tensor wr;
+    if (need[0]) {
+      gx = Tensor::empty(x.shape(), x.dtype());
+      wr = Tensor::empty(Shape{KO, C}, x.dtype());
+      T* p = wr.data<T>();
+      for (int64_t k = 0; k < K; ++k)
+        for (int64_t o = 0; o < Cout; ++o) std::copy(pw + o * KC + k * C, pw + o * KC + (k + 1) * C, p + (k * Cout + o) * C);
+    }
+    const int64_t R = block_rows(KO, sizeof(T)), blocks = (N + R - 1) / R;
+    const int64_t chunks = std::min<int64_t>(num_threads(), blocks);
+    Tensor partial = need[2] ? Tensor::zeros(Shape{chunks, KO, C}, x.dtype()) : Tensor();
+    parallel_for(chunks, 1, [&](int64_t c0, int64_t c1) {
+      for (int64_t c = c0; c < c1; ++c)
+        for (int64_t blk = blocks * c / chunks; blk < blocks * (c + 1) / chunks; ++blk) {
+          const int64_t n0 = blk * R, rows = std::min(N, n0 + R) - n0;
+          if (rev.offsets[n0 * K] == rev.offsets[(n0 + rows) * K]) {  // no entry reads these rows
+            if (need[0]) std::fill(gx.data<T>() + n0 * C, gx.data<T>() + (n0 + rows) * C, T(0));
+            continue;
+          }
+          T* G = scratch<T>(static_cast<size_t>(R * KO));
+          for (int64_t key = n0 * K; key < (n0 + rows) * K; ++key) {
+            T* dst = G + (key - n0 * K) * Cout;
+            std::fill(dst, dst + Cout, T(0));
+            for (int64_t j = rev.offsets[key]; j < rev.offsets[key + 1]; ++j) {
+              const T* src = pg + (rev.positions[j] / K) * Cout;
+              for (int64_t o = 0; o < Cout; ++o) dst[o] += src[o];
+            }
+          }
+          if (need[0])
+            kernels::gemm<T>(false, false, rows, C, KO, T(1), G, KO, wr.data<T>(), C, T(0), gx.data<T>() + n0 * C, C);
+          if (need[2])
+            kernels::gemm<T>(true, false, KO, C, rows, T(1), G, KO, px + n0 * C, C, T(1),
+                             partial.data<T>() + c * KO * C, C);
+        }
+    });
+    if (need[2]) {  // sum the partials in chunk order, then back to (Cout, K*C)
+      gw = Tensor::zeros(w.shape(), w.dtype());
+      T* pgw = gw.data<T>();
+      const T* pp = partial.data<T>();
+      for (int64_t c = 0; c < chunks; ++c)
+        for (int64_t k = 0; k < K; ++k)
+          for (int64_t o = 0; o < Cout; ++o) {
+            const T* src = pp + (c * KO + k * Cout + o) * C;
+            T* dst = pgw + o * KC + k * C;
+            for (int64_t i = 0; i < C; ++i) dst[i] += src[i];
+          }
+    }
+  });
+  return {gx, Tensor(), gw, gb};
+}
+
+}  // namespace geograd::ops

@@ -1,0 +1,34 @@
+# cmake -P script behind the consumer.* tests (see CMakeLists.txt here): configures,
+# builds and runs examples/consumer in WORK_DIR/MODE. Stops with an error at the
+# first failing step; the test's pass pattern checks what the consumer printed.
+foreach(var SOURCE_DIR BUILD_DIR WORK_DIR GENERATOR BUILD_TYPE MODE)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "run_consumer.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+
+function(run_step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "consumer (${MODE}): ${what} failed (${rc})\n${out}\n${err}")
+  endif()
+  set(step_output "${out}" PARENT_SCOPE)
+endfunction()
+
+set(dir ${WORK_DIR}/${MODE})
+file(REMOVE_RECURSE ${dir})
+set(config -G ${GENERATOR} -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_CXX_FLAGS_${BUILD_TYPE}=${CXX_FLAGS})
+if(MODE STREQUAL "find_package")
+  run_step("install of ${BUILD_DIR}" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${dir}/prefix)
+  list(APPEND config -DCMAKE_PREFIX_PATH=${dir}/prefix)
+elseif(MODE STREQUAL "add_subdirectory")
+  list(APPEND config -DGEOGRAD_ROOT=${SOURCE_DIR} -DGEOGRAD_SANITIZE=${GEOGRAD_SANITIZE}
+       -DGEOGRAD_PORTABLE=${GEOGRAD_PORTABLE})
+else()
+  message(FATAL_ERROR "run_consumer.cmake: unknown MODE '${MODE}'")
+endif()
+
+run_step("configure" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${dir}/build ${config})
+run_step("build" ${CMAKE_COMMAND} --build ${dir}/build)
+run_step("run" ${dir}/build/consumer)
+message(STATUS "consumer (${MODE}) printed: ${step_output}")
