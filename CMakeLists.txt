@@ -36,8 +36,8 @@ target_compile_definitions(geograd_core PRIVATE GEOGRAD_VERSION="${PROJECT_VERSI
 target_compile_features(geograd_core PUBLIC cxx_std_17)
 target_link_libraries(geograd_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json $<BUILD_INTERFACE:geograd_build_flags>)
-target_compile_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_FLAGS})
+  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)
+target_compile_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_FLAGS} PRIVATE ${GEOGRAD_WARNINGS})
 target_link_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_LINK_FLAGS})
 
 if(GEOGRAD_BUILD_APPS)

@@ -15,7 +15,7 @@ Command add_train_command(CLI::App& app, const Globals& globals) {
   struct Options {
     models::meshcnn::TrainRequest req;
     std::string feature_mode = "parity", pool_mode = "parity";
-    int epochs = 0, batch = 0, num_aug = 0;
+    int epochs = 0, batch = 0, num_aug = 0, resblocks = -1, stop_after = 0;
     double lr = 0;
     bool json = false;
   };
@@ -35,10 +35,16 @@ Command add_train_command(CLI::App& app, const Globals& globals) {
   sub->add_option("--batch", opt->batch, "Meshes per batch")->check(CLI::PositiveNumber);
   sub->add_option("--lr", opt->lr, "Initial learning rate (Adam)")->check(CLI::PositiveNumber);
   sub->add_option("--num-aug", opt->num_aug, "Cached augmented variants per training mesh")->check(CLI::PositiveNumber);
+  sub->add_option("--ncf", opt->req.ncf, "Channels per level (default: the preset's)")->expected(1, 16);
+  sub->add_option("--pool-res", opt->req.pool_res, "Edges after each pool (default: the preset's)")->expected(1, 16);
+  sub->add_option("--resblocks", opt->resblocks, "Residual blocks per level (default: the preset's)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--fresh-augment", opt->req.fresh_augment, "Draw a new augmentation every epoch instead");
   sub->add_option("--seed", opt->req.seed, "Seed of every random choice (same seed + threads = same model)");
   sub->add_option("--resume", opt->req.resume_path, "Continue from a MODEL.last.safetensors")
       ->check(CLI::ExistingFile);
+  sub->add_option("--stop-after", opt->stop_after, "End after this epoch of the schedule (continue with --resume)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--features", opt->feature_mode, "Edge features: parity (as the reference) or exact")
       ->check(CLI::IsMember({"parity", "exact"}));
   sub->add_option("--pool", opt->pool_mode, "Pooling rules: parity (as the reference) or exact")
@@ -50,6 +56,8 @@ Command add_train_command(CLI::App& app, const Globals& globals) {
             if (opt->batch) req.batch_size = opt->batch;
             if (opt->lr > 0) req.lr = opt->lr;
             if (opt->num_aug) req.num_aug = opt->num_aug;
+            if (opt->resblocks >= 0) req.resblocks = opt->resblocks;
+            if (opt->stop_after) req.stop_after = opt->stop_after;
             req.feature_mode = mesh::parse_feature_mode(opt->feature_mode);
             req.pool_mode = opt->pool_mode == "parity" ? mesh::PoolMode::parity : mesh::PoolMode::exact;
             req.quiet = globals.quiet;

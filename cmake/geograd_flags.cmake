@@ -1,7 +1,11 @@
 # Compiler flags. -O3 everywhere (also in Debug-less default builds), -march=native
 # unless GEOGRAD_PORTABLE. Sanitizers are a separate configuration (GEOGRAD_SANITIZE).
+
+# Warnings for geograd's own targets: the library (privately) and, through the
+# geograd_build_flags target, its tests, apps and benchmarks. Never exported.
+set(GEOGRAD_WARNINGS -Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 add_library(geograd_build_flags INTERFACE)
-target_compile_options(geograd_build_flags INTERFACE -Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
+target_compile_options(geograd_build_flags INTERFACE ${GEOGRAD_WARNINGS})
 
 set(GEOGRAD_PUBLIC_FLAGS "")
 set(GEOGRAD_PUBLIC_LINK_FLAGS "")

@@ -2,7 +2,8 @@
 # Builds geograd and runs the whole test suite.
 #   bash scripts/test.sh              Release build in build/
 #   bash scripts/test.sh --sanitize   ASan + UBSan build in build-asan/
-# Exits non-zero if anything fails; ctest's last lines give the test count.
+# Exits non-zero if anything fails; the last line is ctest's count of passed and
+# failed tests.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,4 +27,10 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S "$root" -B "$build" -G Ninja "${config[@]}" "${launcher[@]}"
 cmake --build "$build" -j"$(nproc)"
 cd "$build"
-ctest --output-on-failure -j2
+set +e
+ctest --output-on-failure -j2 2>&1 | tee ctest.log
+rc=${PIPESTATUS[0]}
+set -e
+# ctest prints the count before its list of failures; repeat it as the last line.
+grep -E '^[0-9]+% tests passed' ctest.log | tail -n 1 || { echo "test.sh: ctest printed no summary" >&2; exit 1; }
+exit "$rc"

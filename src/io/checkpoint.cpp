@@ -119,16 +119,33 @@ CheckpointInfo decode(std::map<std::string, std::string> meta, const std::string
 
 }  // namespace
 
-void save_checkpoint(const std::string& path, const nn::Module& model, const CheckpointInfo& info) {
+constexpr const char* kOptimizerPrefix = "optimizer.";
+
+void save_checkpoint(const std::string& path, const nn::Module& model, const CheckpointInfo& info,
+                     const std::map<std::string, Tensor>& optimizer_state) {
   TensorFile file;
   file.tensors = model.state();
+  for (const auto& [name, t] : file.tensors)
+    CHECKPOINT_CHECK(name.rfind(kOptimizerPrefix, 0) != 0, path, "model tensor '", name,
+                     "' uses the prefix reserved for optimiser state");
+  for (const auto& [name, t] : optimizer_state) file.tensors[kOptimizerPrefix + name] = t;
   file.metadata = encode(info, path);
   write_safetensors(path, file);
 }
 
-CheckpointInfo load_checkpoint(const std::string& path, nn::Module& model) {
+CheckpointInfo load_checkpoint(const std::string& path, nn::Module& model,
+                               std::map<std::string, Tensor>* optimizer_state) {
   TensorFile file = read_safetensors(path);
   CheckpointInfo info = decode(std::move(file.metadata), path);
+  const std::string prefix = kOptimizerPrefix;
+  for (auto it = file.tensors.begin(); it != file.tensors.end();) {
+    if (it->first.compare(0, prefix.size(), prefix) != 0) {
+      ++it;
+      continue;
+    }
+    if (optimizer_state) (*optimizer_state)[it->first.substr(prefix.size())] = it->second;
+    it = file.tensors.erase(it);
+  }
   try {
     model.load_state(file.tensors, /*strict=*/true);
   } catch (const Error& e) {

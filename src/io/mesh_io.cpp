@@ -16,11 +16,13 @@ std::string read_file_bytes(const std::string& path) {
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) fail(path, "no such file");
   if (std::filesystem::is_directory(status)) fail(path, "is a directory, not a mesh file");
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) fail(path, "cannot be opened for reading");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail(path, "read error");
-  if (bytes.empty()) fail(path, "is empty");
+  const std::streamoff size = in.tellg();
+  if (size <= 0) fail(path, "is empty");
+  std::string bytes(static_cast<size_t>(size), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), size)) fail(path, "read error after ", in.gcount(), " of ", size, " bytes");
   return bytes;
 }
 
@@ -53,10 +55,15 @@ void check_soup(const PolygonSoup& s) {
 
 }  // namespace
 
+bool is_mesh_file(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
+}
+
 PolygonSoup read_polygons(const std::string& path) {
   const std::string ext = lower_extension(path);
   PolygonSoup soup;
-  if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl") {
+  if (is_mesh_file(path)) {
     const std::string bytes = detail::read_file_bytes(path);
     if (ext == ".obj") soup = detail::parse_obj(bytes, path);
     if (ext == ".off") soup = detail::parse_off(bytes, path);

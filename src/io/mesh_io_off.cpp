@@ -42,10 +42,15 @@ PolygonSoup parse_off(const std::string& bytes, const std::string& path) {
   if (!counts_on_header_line && !next_content_line(lines, counts)) fail(path, "ends before the vertex/face counts");
   int64_t nv = 0, nf = 0;
   if (!next_token(counts, tok) || !parse_int(tok, nv) || !next_token(counts, tok) || !parse_int(tok, nf) || nv < 0 ||
-      nf < 0 || nv > INT32_MAX) {
+      nf < 0 || nv > INT32_MAX || nf > INT32_MAX) {
     fail(path, "line ", lines.number(), ": expected the counts 'vertices faces [edges]'");
   }
 
+  // Each vertex and face needs a line of its own: a larger count is a damaged header.
+  if (nv + nf > static_cast<int64_t>(bytes.size())) {
+    fail(path, "is truncated or damaged: the header declares ", nv, " vertices and ", nf, " faces in a file of ",
+         bytes.size(), " bytes");
+  }
   PolygonSoup s;
   s.vertices.reserve(3 * static_cast<size_t>(nv));
   for (int64_t v = 0; v < nv; ++v) {

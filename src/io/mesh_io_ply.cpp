@@ -176,6 +176,15 @@ int find_property(const PlyElement& e, std::initializer_list<const char*> names)
 
 PolygonSoup parse_ply(const std::string& bytes, const std::string& path) {
   const PlyHeader h = parse_header(bytes, path);
+  // Every row takes at least one byte: a larger count is a damaged header (and
+  // must not drive an allocation).
+  const int64_t data_bytes = static_cast<int64_t>(bytes.size() - h.data_start);
+  for (const PlyElement& e : h.elements) {
+    if (e.count > data_bytes) {
+      fail(path, "is truncated or damaged: element '", e.name, "' declares ", e.count, " rows, the data has ",
+           data_bytes, " bytes");
+    }
+  }
   PlyReader data(h.format, std::string_view(bytes).substr(h.data_start), path);
   PolygonSoup s;
   s.face_offsets.push_back(0);

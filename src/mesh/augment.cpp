@@ -53,16 +53,9 @@ struct EdgeFaces {
   int32_t lo, hi, face[2];
 };
 
-}  // namespace
-
-void scale_verts(std::vector<double>& vertices, Rng& rng) {
-  for (int axis = 0; axis < 3; ++axis) {
-    const double s = rng.normal(1.0, 0.1);
-    for (size_t i = axis; i < vertices.size(); i += 3) vertices[i] *= s;
-  }
-}
-
-int64_t flip_edges(const std::vector<double>& vs, std::vector<int32_t>& faces, double p, Rng& rng) {
+// flip_edges with the visiting order supplied by order(E).
+template <class Order>
+int64_t flip_in_order(const std::vector<double>& vs, std::vector<int32_t>& faces, double p, const Order& make_order) {
   const int64_t nf = static_cast<int64_t>(faces.size() / 3);
   detail::VertexPairMap ids(static_cast<int64_t>(vs.size() / 3), 3 * nf / 2 + 3);
   std::vector<EdgeFaces> info;
@@ -92,7 +85,7 @@ int64_t flip_edges(const std::vector<double>& vs, std::vector<int32_t>& faces, d
     dihedral[k] = kPi - std::acos(std::clamp(d, -1.0, 1.0));
   }
 
-  const std::vector<int> order = rng.permutation(static_cast<int>(ne));
+  const std::vector<int> order = make_order(static_cast<int>(ne));
   const int64_t target = static_cast<int64_t>(p * static_cast<double>(ne));
   int64_t flipped = 0;
   for (int k : order) {
@@ -130,6 +123,33 @@ int64_t flip_edges(const std::vector<double>& vs, std::vector<int32_t>& faces, d
     ++flipped;
   }
   return flipped;
+}
+
+}  // namespace
+
+void scale_verts(std::vector<double>& vertices, Rng& rng) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const double s = rng.normal(1.0, 0.1);
+    for (size_t i = axis; i < vertices.size(); i += 3) vertices[i] *= s;
+  }
+}
+
+int64_t flip_edges(const std::vector<double>& vs, std::vector<int32_t>& faces, double p, Rng& rng) {
+  return flip_in_order(vs, faces, p, [&rng](int n) { return rng.permutation(n); });
+}
+
+int64_t flip_edges(const std::vector<double>& vs, std::vector<int32_t>& faces, double p,
+                   const std::vector<int>& order) {
+  return flip_in_order(vs, faces, p, [&order](int n) {
+    std::vector<char> seen(static_cast<size_t>(n), 0);
+    GEOGRAD_CHECK(static_cast<int>(order.size()) == n, "flip_edges: the order lists ", order.size(),
+                  " edges, the mesh has ", n);
+    for (int k : order) {
+      GEOGRAD_CHECK(k >= 0 && k < n && !seen[k], "flip_edges: the order is not a permutation of 0..", n - 1);
+      seen[k] = 1;
+    }
+    return order;
+  });
 }
 
 int64_t slide_verts(EdgeMesh& mesh, const std::vector<int32_t>& points, double p, FeatureMode mode, Rng& rng) {

@@ -12,6 +12,7 @@
 
 #include "../io/mesh_io_detail.h"
 #include "geograd/core/error.h"
+#include "geograd/io/mesh_io.h"
 
 namespace geograd::mesh {
 
@@ -19,12 +20,6 @@ namespace fs = std::filesystem;
 using io::detail::fail;
 
 namespace {
-
-bool is_mesh_file(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
-}
 
 void require_dir(const fs::path& dir, const char* what) {
   std::error_code ec;
@@ -34,7 +29,7 @@ void require_dir(const fs::path& dir, const char* what) {
 std::vector<fs::path> sorted_entries(const fs::path& dir, bool directories) {
   std::vector<fs::path> out;
   for (const auto& entry : fs::directory_iterator(dir)) {
-    if (directories ? entry.is_directory() : (entry.is_regular_file() && is_mesh_file(entry.path()))) {
+    if (directories ? entry.is_directory() : (entry.is_regular_file() && io::is_mesh_file(entry.path().string()))) {
       out.push_back(entry.path());
     }
   }

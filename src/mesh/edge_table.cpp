@@ -28,10 +28,13 @@ FaceFilter remove_non_manifolds(const std::vector<double>& vertices, const std::
       out.dropped_zero_area.push_back(f);
       continue;
     }
-    bool reused = false;
-    for (int i = 0; i < 3 && !reused; ++i) reused = half_edges.find(c[i], c[(i + 1) % 3]) >= 0;
-    if (reused) {
-      out.dropped_reused_half_edge.push_back(f);
+    int reused = -1;
+    for (int i = 0; i < 3 && reused < 0; ++i) {
+      if (half_edges.find(c[i], c[(i + 1) % 3]) >= 0) reused = i;
+    }
+    if (reused >= 0) {
+      const int32_t from = c[reused], to = c[(reused + 1) % 3];
+      out.dropped_reused_half_edge.push_back({f, from, to, half_edges.find(to, from) >= 0});
       continue;
     }
     for (int i = 0; i < 3; ++i) half_edges.insert(c[i], c[(i + 1) % 3], 1);

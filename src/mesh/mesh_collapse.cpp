@@ -151,14 +151,35 @@ class Collapser {
       edge_alive_[x] = 0;
       if (mode_ == PoolMode::exact) drop_from_ve(x);  // parity: the reference leaves them listed
     }
-    vertex_alive_[apex] = 0;
+    // A pinched apex (another fan of faces meets there) lives on in that fan.
+    // The reference marks it dead regardless, but only its exports read that.
+    if (!used_by_live_edge(apex)) vertex_alive_[apex] = 0;
     count_ -= 3;
     ++triplets_;
+  }
+
+  // In exact mode ve[v] is exactly v's edges.
+  bool on_boundary(int32_t v) {
+    for (int32_t id : ve_[v])
+      for (int k = 0; k < 4; ++k)
+        if (nb(id, k) < 0) return true;
+    return false;
+  }
+
+  // Live edges at v are always listed in ve[v] (stale entries may be too).
+  bool used_by_live_edge(int32_t v) {
+    for (int32_t id : ve_[v])
+      if (edge_alive_[id] && (vertex(id, 0) == v || vertex(id, 1) == v)) return true;
+    return false;
   }
 
   // |V(ve[v_a]) ∩ V(ve[v_b]) \ {v_a, v_b}| == 2, V(list) = every endpoint of the listed edges.
   bool link_condition(int32_t e) {
     const int32_t va = vertex(e, 0), vb = vertex(e, 1);
+    // Two boundary vertices joined by an interior edge would merge into a
+    // pinched vertex. The reference does not check (its 1-ring boundary test
+    // does not reach far enough round high-valence vertices); exact mode does.
+    if (mode_ == PoolMode::exact && on_boundary(va) && on_boundary(vb)) return false;
     ring(va, ring_a_);
     ring(vb, ring_b_);
     int shared = 0;

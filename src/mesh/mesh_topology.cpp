@@ -52,8 +52,9 @@ std::string check_face(const MeshTopology& t, int32_t e, int s) {
   return {};
 }
 
-// Every vertex's faces must form one fan (no pinched vertex).
-std::string check_fans(const MeshTopology& t) {
+}  // namespace
+
+int64_t pinched_vertices(const MeshTopology& t) {
   const int64_t V = t.num_vertices(), E = t.num_edges();
   std::vector<int32_t> offset(static_cast<size_t>(V) + 1, 0), at(static_cast<size_t>(2 * E));
   for (int64_t i = 0; i < 2 * E; ++i) ++offset[t.edges[i] + 1];
@@ -61,6 +62,7 @@ std::string check_fans(const MeshTopology& t) {
   std::vector<int32_t> fill(offset.begin(), offset.end() - 1);
   for (int64_t i = 0; i < 2 * E; ++i) at[fill[t.edges[i]]++] = static_cast<int32_t>(i / 2);
   std::vector<int32_t> parent;
+  int64_t pinched = 0;
   for (int64_t v = 0; v < V; ++v) {
     const int32_t* ring = at.data() + offset[v];
     const int32_t n = offset[v + 1] - offset[v];
@@ -81,12 +83,10 @@ std::string check_fans(const MeshTopology& t) {
       }
     int32_t fans = 0;
     for (int32_t i = 0; i < n; ++i) fans += find(i) == i;
-    if (fans > 1) return say(t, "vertex ", v, " is pinched: its faces form ", fans, " separate fans");
+    pinched += fans > 1;
   }
-  return {};
+  return pinched;
 }
-
-}  // namespace
 
 MeshTopology make_topology(const EdgeMesh& mesh) {
   const int64_t E = mesh.num_edges(), V = mesh.num_vertices();
@@ -154,6 +154,9 @@ std::string check_topology(const MeshTopology& t) {
     if (g[0] >= 0 && g[2] >= 0 && std::min(g[0], g[1]) == std::min(g[2], g[3]) &&
         std::max(g[0], g[1]) == std::max(g[2], g[3]))
       return say(t, "edge ", e, " has the same face on both sides");
+    // Slot 0 (2) is the next edge of the first (second) face: they leave e at opposite ends.
+    if (g[0] >= 0 && g[2] >= 0 && common_vertex(t.edges, e, g[0]) == common_vertex(t.edges, e, g[2]))
+      return say(t, "the two faces of edge ", e, " are oriented inconsistently");
     for (int32_t w : {u, v})
       if (std::find(t.ve[w].begin(), t.ve[w].end(), e) == t.ve[w].end())
         return say(t, "edge ", e, " is missing from the edge list of its vertex ", w);
@@ -167,7 +170,7 @@ std::string check_topology(const MeshTopology& t) {
     if (pairs[order[i]] == pairs[order[i - 1]])
       return say(t, "edges ", order[i - 1], " and ", order[i], " both join vertices ", pairs[order[i]].first, " and ",
                  pairs[order[i]].second);
-  return check_fans(t);
+  return {};
 }
 
 int64_t euler_characteristic(const MeshTopology& t) {

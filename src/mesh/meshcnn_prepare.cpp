@@ -1,6 +1,7 @@
 // The MeshCNN preparation pipeline for one mesh (order in meshcnn_prepare.h).
 #include "geograd/mesh/meshcnn_prepare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -30,6 +31,36 @@ int64_t count_isolated(const EdgeMesh& m) {
   return n;
 }
 
+// Warnings (or, when strict, an error) for the faces remove_non_manifolds dropped.
+void report_dropped(const FaceFilter& kept, const std::string& src, bool strict, std::vector<std::string>& warnings) {
+  using ::geograd::detail::concat;
+  const char* const strict_hint =
+      " (strict_manifold is on: fix the mesh, or turn it off to drop the face as the reference does)";
+  if (!kept.dropped_zero_area.empty()) {
+    GEOGRAD_CHECK(!strict, src, ": face ", kept.dropped_zero_area[0], " has zero area", strict_hint);
+    warnings.push_back(concat(src, ": dropped ", face_list(kept.dropped_zero_area),
+                              " with zero area (the reference stops on these with 'has zero area face')"));
+  }
+  for (bool third : {true, false}) {
+    std::vector<int64_t> ids;
+    const DroppedFace* first = nullptr;
+    for (const DroppedFace& d : kept.dropped_reused_half_edge) {
+      if (d.third_face != third) continue;
+      ids.push_back(d.face);
+      if (!first) first = &d;
+    }
+    if (!first) continue;
+    const std::string what =
+        third ? concat("would be a third face on the edge between vertices ", first->from, " and ", first->to)
+              : concat("repeats the directed edge ", first->from, "->", first->to,
+                       " of an earlier face (duplicated, or oriented against its neighbour)");
+    GEOGRAD_CHECK(!strict, src, ": face ", first->face, " ", what, strict_hint);
+    warnings.push_back(concat(src, ": dropped ", face_list(ids),
+                              third ? " that would be third faces on an edge" : " repeating a directed edge",
+                              " (first: face ", first->face, " ", what, "), as the reference does"));
+  }
+}
+
 }  // namespace
 
 PreparedMesh prepare_mesh(io::TriangleSoup soup, const PrepareOptions& options, Rng* rng) {
@@ -39,15 +70,7 @@ PreparedMesh prepare_mesh(io::TriangleSoup soup, const PrepareOptions& options, 
   FaceFilter kept = remove_non_manifolds(soup.vertices, soup.faces);
   out.dropped_zero_area = static_cast<int64_t>(kept.dropped_zero_area.size());
   out.dropped_reused_half_edge = static_cast<int64_t>(kept.dropped_reused_half_edge.size());
-  if (!kept.dropped_zero_area.empty()) {
-    out.warnings.push_back(soup.source + ": dropped " + face_list(kept.dropped_zero_area) +
-                           " with zero area (the reference stops on these with 'has zero area face')");
-  }
-  if (!kept.dropped_reused_half_edge.empty()) {
-    out.warnings.push_back(soup.source + ": dropped " + face_list(kept.dropped_reused_half_edge) +
-                           " reusing a directed edge of an earlier face (duplicate, inconsistently oriented or a "
-                           "third face on an edge), as the reference does");
-  }
+  report_dropped(kept, soup.source, options.strict_manifold, out.warnings);
   GEOGRAD_CHECK(!kept.faces.empty(), soup.source, ": no faces left after removing degenerate and non-manifold faces");
 
   const AugmentOptions& aug = options.augment;
@@ -60,7 +83,8 @@ PreparedMesh prepare_mesh(io::TriangleSoup soup, const PrepareOptions& options, 
   out.isolated_vertices = count_isolated(out.mesh);
   if (out.isolated_vertices > 0) {
     out.warnings.push_back(out.mesh.source + ": " + std::to_string(out.isolated_vertices) +
-                           " vertices are in no kept face; they are kept and ignored");
+                           (out.isolated_vertices == 1 ? " vertex is" : " vertices are") +
+                           " in no kept face (kept, and ignored)");
   }
   out.features = edge_features(out.mesh, out.edge_points, options.mode);
   for (size_t i = 0; i < out.features.size(); ++i) {

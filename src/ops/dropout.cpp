@@ -44,6 +44,7 @@ std::vector<Tensor> Dropout::backward(const Tensor& g, Needs) { return {times(g,
 }  // namespace ops
 
 Tensor dropout(const Tensor& x, double p, bool training) {
+  GEOGRAD_CHECK_SHAPE(x.defined(), "dropout: input is undefined");
   GEOGRAD_CHECK_SHAPE(p >= 0 && p <= 1, "dropout: probability must be in [0, 1], got ", p);
   if (!training || p == 0) return x;
   ops::Dropout op;

@@ -10,7 +10,9 @@ namespace geograd {
 namespace ops {
 
 namespace {
-int checked_dim(const Shape& s, int dim, const char* op) {
+int checked_dim(const Tensor& x, int dim, const char* op) {
+  GEOGRAD_CHECK_SHAPE(x.defined(), op, ": input is undefined");
+  const Shape& s = x.shape();
   GEOGRAD_CHECK_SHAPE(s.rank() >= 1 && dim >= -s.rank() && dim < s.rank(), op, ": dim ", dim,
                       " out of range for input ", s.str());
   return dim < 0 ? dim + s.rank() : dim;
@@ -18,7 +20,8 @@ int checked_dim(const Shape& s, int dim, const char* op) {
 
 // src (N, ...) and idx (N): the checks scatter_add and scatter_max share.
 void check_scatter(const Tensor& src, const Tensor& idx, int64_t dim_size, const char* op) {
-  GEOGRAD_CHECK_SHAPE(src.dim() >= 1, op, ": src must have rank >= 1, got ", src.shape().str());
+  GEOGRAD_CHECK_SHAPE(src.defined() && src.dim() >= 1, op, ": src must have rank >= 1, got ",
+                      src.defined() ? src.shape().str() : "undefined");
   GEOGRAD_CHECK_SHAPE(idx.defined() && idx.dim() == 1 && idx.size(0) == src.size(0), op, ": index ",
                       idx.defined() ? idx.shape().str() : "undefined", " must be 1-D with one entry per row of src ",
                       src.shape().str());
@@ -35,8 +38,8 @@ Shape with_rows(Shape s, int64_t rows) {
 // ---------------------------------------------------------------- index_select
 
 Tensor IndexSelect::forward(const Tensor& x, const Tensor& index) {
+  dim = checked_dim(x, dim, name);
   in_shape = x.shape();
-  dim = checked_dim(in_shape, dim, name);
   GEOGRAD_CHECK_SHAPE(index.defined() && index.dim() == 1, "index_select: index must be 1-D, got ",
                       index.defined() ? index.shape().str() : "undefined");
   detail::check_indices(index, in_shape[dim],
@@ -103,8 +106,8 @@ void gather_elements(const E* x, const int32_t* idx, const GatherLayout& G, E* o
 }  // namespace
 
 Tensor Gather::forward(const Tensor& x, const Tensor& index) {
+  dim = checked_dim(x, dim, name);
   in_shape = x.shape();
-  dim = checked_dim(in_shape, dim, name);
   GEOGRAD_CHECK_SHAPE(index.defined() && index.dim() == x.dim(), "gather: index ",
                       index.defined() ? index.shape().str() : "undefined", " must have the rank of the input ",
                       in_shape.str());
@@ -184,24 +187,24 @@ Tensor ScatterMax::forward(const Tensor& src, const Tensor& index) {
     using T = decltype(zero);
     const T* ps = src.data<T>();
     T* po = out.data<T>();
-    parallel_for(dim_size, std::max<int64_t>(1, (1 << 15) / std::max<int64_t>(inner * (N / std::max<int64_t>(dim_size, 1) + 1), 1)),
-                 [&](int64_t t0, int64_t t1) {
-                   for (int64_t t = t0; t < t1; ++t) {
-                     if (rev.count(t) == 0) continue;
-                     T* best = po + t * inner;
-                     int32_t* arg = argmax.data() + t * inner;
-                     const int64_t first = rev.positions[rev.offsets[t]];
-                     std::copy(ps + first * inner, ps + (first + 1) * inner, best);
-                     std::fill(arg, arg + inner, static_cast<int32_t>(first));
-                     for (int64_t j = rev.offsets[t] + 1; j < rev.offsets[t + 1]; ++j) {
-                       const int64_t row = rev.positions[j];
-                       const T* v = ps + row * inner;
-                       for (int64_t i = 0; i < inner; ++i)  // strict '>' keeps the first arg-max
-                         if (v[i] > best[i] || (std::isnan(v[i]) && !std::isnan(best[i])))
-                           best[i] = v[i], arg[i] = static_cast<int32_t>(row);
-                     }
-                   }
-                 });
+    const int64_t per_segment = inner * (N / std::max<int64_t>(dim_size, 1) + 1);
+    parallel_for(dim_size, std::max<int64_t>(1, (1 << 15) / per_segment), [&](int64_t t0, int64_t t1) {
+      for (int64_t t = t0; t < t1; ++t) {
+        if (rev.count(t) == 0) continue;
+        T* best = po + t * inner;
+        int32_t* arg = argmax.data() + t * inner;
+        const int64_t first = rev.positions[rev.offsets[t]];
+        std::copy(ps + first * inner, ps + (first + 1) * inner, best);
+        std::fill(arg, arg + inner, static_cast<int32_t>(first));
+        for (int64_t j = rev.offsets[t] + 1; j < rev.offsets[t + 1]; ++j) {
+          const int64_t row = rev.positions[j];
+          const T* v = ps + row * inner;
+          for (int64_t i = 0; i < inner; ++i)  // strict '>' keeps the first arg-max
+            if (v[i] > best[i] || (std::isnan(v[i]) && !std::isnan(best[i])))
+              best[i] = v[i], arg[i] = static_cast<int32_t>(row);
+        }
+      }
+    });
   });
   return out;
 }

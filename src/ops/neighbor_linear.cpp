@@ -10,13 +10,11 @@
 namespace geograd::ops {
 
 namespace {
-// Rows per block: a block of `width` columns takes about 128 KiB (well inside L2
-// next to the packed GEMM panels), between 32 and 512 rows.
+// Rows per block: a block of `width` columns takes about 512 KiB (inside L2 with
+// the packed GEMM panels; large enough that the per-call packing of the weight
+// and the dW partial's read-modify-write stay small), between 32 and 1024 rows.
 int64_t block_rows(int64_t width, size_t esize) {
-  static const int64_t kb = getenv("GL_KB") ? atoi(getenv("GL_KB")) : 128;
-  static const int64_t mx = getenv("GL_MAX") ? atoi(getenv("GL_MAX")) : 512;
-  return std::clamp<int64_t>((kb << 10) / std::max<int64_t>(1, width * static_cast<int64_t>(esize)), 32, mx);
-  return std::clamp<int64_t>((int64_t{128} << 10) / std::max<int64_t>(1, width * static_cast<int64_t>(esize)), 32, 512);
+  return std::clamp<int64_t>((int64_t{512} << 10) / std::max<int64_t>(1, width * static_cast<int64_t>(esize)), 32, 1024);
 }
 
 // A per-thread buffer that only grows: no allocation per block or per call.
@@ -103,7 +101,7 @@ std::vector<Tensor> GatherLinear::backward(const Tensor& g, Needs need) {
     }
     const int64_t R = block_rows(KO, sizeof(T)), blocks = (N + R - 1) / R;
     const int64_t chunks = std::min<int64_t>(num_threads(), blocks);
-    Tensor partial = need[2] ? Tensor::zeros(Shape{chunks, KO, C}, x.dtype()) : Tensor();
+    Tensor partial = need[2] ? Tensor::zeros(Shape{chunks, C, KO}, x.dtype()) : Tensor();
     parallel_for(chunks, 1, [&](int64_t c0, int64_t c1) {
       for (int64_t c = c0; c < c1; ++c)
         for (int64_t blk = blocks * c / chunks; blk < blocks * (c + 1) / chunks; ++blk) {
@@ -115,17 +113,23 @@ std::vector<Tensor> GatherLinear::backward(const Tensor& g, Needs need) {
           T* G = scratch<T>(static_cast<size_t>(R * KO));
           for (int64_t key = n0 * K; key < (n0 + rows) * K; ++key) {
             T* dst = G + (key - n0 * K) * Cout;
-            std::fill(dst, dst + Cout, T(0));
-            for (int64_t j = rev.offsets[key]; j < rev.offsets[key + 1]; ++j) {
+            const int64_t j0 = rev.offsets[key], j1 = rev.offsets[key + 1];
+            if (j0 == j1) {
+              std::fill(dst, dst + Cout, T(0));
+              continue;
+            }
+            const T* first = pg + (rev.positions[j0] / K) * Cout;
+            std::copy(first, first + Cout, dst);
+            for (int64_t j = j0 + 1; j < j1; ++j) {
               const T* src = pg + (rev.positions[j] / K) * Cout;
               for (int64_t o = 0; o < Cout; ++o) dst[o] += src[o];
             }
           }
           if (need[0])
             kernels::gemm<T>(false, false, rows, C, KO, T(1), G, KO, wr.data<T>(), C, T(0), gx.data<T>() + n0 * C, C);
-          if (need[2])
-            kernels::gemm<T>(true, false, KO, C, rows, T(1), G, KO, px + n0 * C, C, T(1),
-                             partial.data<T>() + c * KO * C, C);
+          if (need[2])  // as (C, K*Cout) = X^T G: measured faster with Eigen than G^T X
+            kernels::gemm<T>(true, false, C, KO, rows, T(1), px + n0 * C, C, G, KO, T(1),
+                             partial.data<T>() + c * C * KO, KO);
         }
     });
     if (need[2]) {  // sum the partials in chunk order, then back to (Cout, K*C)
@@ -133,12 +137,11 @@ std::vector<Tensor> GatherLinear::backward(const Tensor& g, Needs need) {
       T* pgw = gw.data<T>();
       const T* pp = partial.data<T>();
       for (int64_t c = 0; c < chunks; ++c)
-        for (int64_t k = 0; k < K; ++k)
-          for (int64_t o = 0; o < Cout; ++o) {
-            const T* src = pp + (c * KO + k * Cout + o) * C;
-            T* dst = pgw + o * KC + k * C;
-            for (int64_t i = 0; i < C; ++i) dst[i] += src[i];
-          }
+        for (int64_t i = 0; i < C; ++i) {
+          const T* src = pp + (c * C + i) * KO;  // src[k * Cout + o] is dW[o, k * C + i]
+          for (int64_t k = 0; k < K; ++k)
+            for (int64_t o = 0; o < Cout; ++o) pgw[o * KC + k * C + i] += src[k * Cout + o];
+        }
     }
   });
   return {gx, Tensor(), gw, gb};

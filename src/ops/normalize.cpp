@@ -45,6 +45,7 @@ void check_out_param(const Tensor& t, int64_t n, DType dtype, const char* what) 
 }  // namespace
 
 Tensor Standardize::forward(const Tensor& x) {
+  GEOGRAD_CHECK_SHAPE(x.defined(), "standardize: input is undefined");
   GEOGRAD_CHECK_SHAPE(v.P >= 0 && v.A >= 0 && v.C >= 0 && v.B >= 0 && v.P * v.A * v.C * v.B == x.numel(),
                       "standardize: view (", v.P, ", ", v.A, ", ", v.C, ", ", v.B, ") does not fit input ",
                       x.shape().str());

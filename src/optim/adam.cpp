@@ -57,4 +57,40 @@ void Adam::step() {
   }
 }
 
+std::map<std::string, Tensor> Adam::state() const {
+  std::map<std::string, Tensor> out;
+  for (size_t i = 0; i < state_.size(); ++i) {
+    const State& s = state_[i];
+    if (s.step == 0) continue;
+    const std::string k = std::to_string(i) + ".";
+    out[k + "step"] = Tensor::full(Shape{}, static_cast<double>(s.step), DType::I64);
+    out[k + "exp_avg"] = s.m;
+    out[k + "exp_avg_sq"] = s.v;
+    if (opt_.amsgrad) out[k + "max_exp_avg_sq"] = s.vmax;
+  }
+  return out;
+}
+
+void Adam::load_state(const std::map<std::string, Tensor>& state) {
+  std::vector<State> loaded(params_.size());
+  std::vector<std::string> known;
+  for (size_t i = 0; i < params_.size(); ++i) {
+    const std::string k = std::to_string(i) + ".";
+    if (!state.count(k + "step")) continue;
+    const Tensor& p = params_[i];
+    State& s = loaded[i];
+    s.step = static_cast<int64_t>(state_entry(state, k + "step", Shape{}, DType::I64).item());
+    GEOGRAD_CHECK(s.step >= 1, who_, " state: '", k, "step' is ", s.step);
+    s.m = state_entry(state, k + "exp_avg", p.shape(), p.dtype());
+    s.v = state_entry(state, k + "exp_avg_sq", p.shape(), p.dtype());
+    known.insert(known.end(), {k + "step", k + "exp_avg", k + "exp_avg_sq"});
+    if (opt_.amsgrad) {
+      s.vmax = state_entry(state, k + "max_exp_avg_sq", p.shape(), p.dtype());
+      known.push_back(k + "max_exp_avg_sq");
+    }
+  }
+  check_state_names(state, known);
+  state_ = std::move(loaded);
+}
+
 }  // namespace geograd::optim

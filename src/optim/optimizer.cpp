@@ -39,4 +39,22 @@ Tensor Optimizer::grad_of(size_t i) const {
   return g;
 }
 
+Tensor Optimizer::state_entry(const std::map<std::string, Tensor>& state, const std::string& name, const Shape& shape,
+                              DType dtype) const {
+  const auto it = state.find(name);
+  GEOGRAD_CHECK(it != state.end(), who_, " state: missing entry '", name, "'");
+  GEOGRAD_CHECK_SHAPE(it->second.shape() == shape && it->second.dtype() == dtype, who_, " state: '", name, "' is ",
+                      it->second.shape().str(), " ", dtype_name(it->second.dtype()), ", expected ", shape.str(), " ",
+                      dtype_name(dtype));
+  return it->second.clone();
+}
+
+void Optimizer::check_state_names(const std::map<std::string, Tensor>& state,
+                                  const std::vector<std::string>& known) const {
+  const std::set<std::string> k(known.begin(), known.end());
+  for (const auto& [name, t] : state)
+    GEOGRAD_CHECK(k.count(name), who_, " state: unexpected entry '", name, "' (was it saved by another optimiser "
+                  "or for other parameters?)");
+}
+
 }  // namespace geograd::optim

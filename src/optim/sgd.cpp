@@ -41,4 +41,24 @@ void SGD::step() {
   }
 }
 
+std::map<std::string, Tensor> SGD::state() const {
+  std::map<std::string, Tensor> out;
+  for (size_t i = 0; i < momentum_.size(); ++i)
+    if (momentum_[i].defined()) out[std::to_string(i) + ".momentum_buffer"] = momentum_[i];
+  return out;
+}
+
+void SGD::load_state(const std::map<std::string, Tensor>& state) {
+  std::vector<Tensor> loaded(params_.size());
+  std::vector<std::string> known;
+  for (size_t i = 0; i < params_.size(); ++i) {
+    const std::string name = std::to_string(i) + ".momentum_buffer";
+    if (!state.count(name)) continue;
+    loaded[i] = state_entry(state, name, params_[i].shape(), params_[i].dtype());
+    known.push_back(name);
+  }
+  check_state_names(state, known);
+  momentum_ = std::move(loaded);
+}
+
 }  // namespace geograd::optim

@@ -52,12 +52,15 @@ TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& sc
                 opt.epochs, " and ", opt.batch_size, ")");
   const int64_t n = task.num_train();
   GEOGRAD_CHECK(n > 0, "the training split is empty");
-  Rng shuffle_rng(opt.seed ^ 0x5eedull);
   Progress progress(opt.epochs, opt.quiet);
   TrainSummary summary;
   const auto start = std::chrono::steady_clock::now();
-  for (int epoch = static_cast<int>(scheduler.epoch()) + 1; epoch <= opt.epochs; ++epoch) {
-    const std::vector<int> order = shuffle_rng.permutation(static_cast<int>(n));
+  const int last_epoch = opt.stop_after > 0 ? std::min(opt.stop_after, opt.epochs) : opt.epochs;
+  GEOGRAD_CHECK(scheduler.epoch() < last_epoch, "nothing to train: the run is at epoch ", scheduler.epoch(),
+                " and stops after epoch ", last_epoch);
+  for (int epoch = static_cast<int>(scheduler.epoch()) + 1; epoch <= last_epoch; ++epoch) {
+    // One generator per epoch, so a resumed run shuffles as an uninterrupted one.
+    const std::vector<int> order = Rng(hash_draw(opt.seed ^ 0x5eedull, epoch)).permutation(static_cast<int>(n));
     const int num_batches = static_cast<int>((n + opt.batch_size - 1) / opt.batch_size);
     progress.start_epoch(epoch, num_batches);
     EpochRecord rec;
@@ -90,8 +93,8 @@ TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& sc
     if (!opt.out_path.empty()) {
       const std::map<std::string, std::string> meta{{"epoch", std::to_string(epoch)},
                                                     {"test_accuracy", std::to_string(acc)}};
-      task.save(last_checkpoint_path(opt.out_path), meta);
-      if (best) task.save(opt.out_path, meta);
+      task.save(last_checkpoint_path(opt.out_path), meta, optimizer.state());
+      if (best) task.save(opt.out_path, meta, {});
       write_outputs(opt.out_path, summary);
     }
   }

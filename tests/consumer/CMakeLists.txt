@@ -3,7 +3,8 @@
 #                              prefix, then find_package(geograd CONFIG)
 #   consumer.add_subdirectory  builds geograd from this source tree inside the
 #                              consumer (quick through ccache: same flags as here)
-# Each passes only if the consumer prints the numbers worked out in its main.cpp.
+# Each passes only if every step succeeds and the consumer prints the numbers
+# worked out in its main.cpp (checked by run_consumer.cmake).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
 set(consumer_args
   -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
@@ -15,7 +16,6 @@ set(consumer_args
   -DGEOGRAD_SANITIZE=${GEOGRAD_SANITIZE}
   -DGEOGRAD_PORTABLE=${GEOGRAD_PORTABLE})
 set(consumer_script ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set(consumer_expected "loss=51\\.5300 dW=\\[0\\.0000 0\\.0000 45\\.4000 63\\.6000\\] db=\\[0\\.0000 18\\.2000\\]")
 
 set(modes add_subdirectory)
 if(GEOGRAD_INSTALL)
@@ -24,7 +24,7 @@ endif()
 foreach(mode IN LISTS modes)
   add_test(NAME consumer.${mode} COMMAND ${CMAKE_COMMAND} ${consumer_args} -DMODE=${mode} -P ${consumer_script})
   set_tests_properties(consumer.${mode} PROPERTIES
-    LABELS consumer TIMEOUT 900 PASS_REGULAR_EXPRESSION "${consumer_expected}"
+    LABELS consumer TIMEOUT 900
     # -g builds hash the working directory by default, which would defeat the cache
     ENVIRONMENT "CCACHE_NOHASHDIR=1")
 endforeach()

@@ -1,6 +1,7 @@
 # cmake -P script behind the consumer.* tests (see CMakeLists.txt here): configures,
-# builds and runs examples/consumer in WORK_DIR/MODE. Stops with an error at the
-# first failing step; the test's pass pattern checks what the consumer printed.
+# builds and runs examples/consumer in WORK_DIR/MODE, then checks what it printed
+# against the values worked out by hand in its main.cpp. Stops with an error (a
+# non-zero exit, so a failed test) at the first step that goes wrong.
 foreach(var SOURCE_DIR BUILD_DIR WORK_DIR GENERATOR BUILD_TYPE MODE)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "run_consumer.cmake: -D${var}=... is required")
@@ -31,4 +32,9 @@ endif()
 run_step("configure" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${dir}/build ${config})
 run_step("build" ${CMAKE_COMMAND} --build ${dir}/build)
 run_step("run" ${dir}/build/consumer)
-message(STATUS "consumer (${MODE}) printed: ${step_output}")
+string(STRIP "${step_output}" printed)
+set(expected "loss=51.5300 dW=[0.0000 0.0000 45.4000 63.6000] db=[0.0000 18.2000]")
+if(NOT printed STREQUAL expected)
+  message(FATAL_ERROR "consumer (${MODE}) printed\n  ${printed}\nexpected\n  ${expected}")
+endif()
+message(STATUS "consumer (${MODE}) printed the expected: ${printed}")

@@ -1,5 +1,6 @@
 // Broken mesh files: each gives an IoError naming the file and the problem.
 #include <fstream>
+#include <iterator>
 
 #include "geograd/io/mesh_io.h"
 #include "mesh/mesh_fixtures.h"
@@ -61,6 +62,38 @@ TEST(MeshIoErrors, ObjNegativeIndexBeforeTheFirstVertex) {
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   std::ofstream(path) << "v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n";
   expect_error<IoError>([&] { read_mesh(path); }, {"neg.obj", "line 3", "index -3 points before the first vertex"});
+}
+
+// Every prefix of a valid file, and copies with one byte changed, either read or
+// fail with an IoError: never a crash, a hang or another exception type.
+TEST(MeshIoErrors, DamagedCopiesOfValidFilesNeverCrash) {
+  const std::string dir = std::string(GEOGRAD_BINARY_DIR) + "/test_tmp/mesh_io/damaged";
+  std::filesystem::create_directories(dir);
+  const char* const junk[] = {"9", "-", "\n", " ", "x", "\xff", "\0"};
+  int64_t read_ok = 0, refused = 0;
+  for (const char* name : {"tetrahedron.obj", "tetrahedron.off", "tetrahedron.ply", "tetrahedron.stl"}) {
+    std::ifstream in(mesh_fixture(name), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string ext = std::filesystem::path(name).extension().string();
+    std::vector<std::string> variants;
+    for (size_t n = 0; n < bytes.size(); ++n) variants.push_back(bytes.substr(0, n));
+    for (size_t i = 0; i < bytes.size(); i += 3) {
+      for (const char* j : junk) variants.push_back(bytes.substr(0, i) + std::string(j, j[0] ? 1 : 1) + bytes.substr(i + 1));
+    }
+    for (size_t v = 0; v < variants.size(); ++v) {
+      const std::string path = dir + "/v" + ext;
+      std::ofstream(path, std::ios::binary) << variants[v];
+      try {
+        const TriangleSoup s = read_mesh(path);
+        ++read_ok;
+        for (int32_t i : s.faces) ASSERT_LT(i, s.num_vertices()) << name << " variant " << v;
+      } catch (const IoError&) {
+        ++refused;
+      }
+    }
+  }
+  EXPECT_GT(read_ok, 0);
+  EXPECT_GT(refused, 0);
 }
 
 }  // namespace

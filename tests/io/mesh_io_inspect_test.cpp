@@ -69,6 +69,15 @@ TEST(MeshIoInspect, SharedMeshesHaveTheirKnownTopology) {
   EXPECT_TRUE(holes.closed_manifold());
   EXPECT_EQ(holes.components, 1);
   EXPECT_EQ(holes.vertices - holes.edges + holes.faces, -4);
+  // The STL box: 8 welded corners, 12 triangles, closed.
+  const std::string gc = shared_dataset("geometry-central/test/assets");
+  if (!gc.empty()) {
+    const MeshStats box = inspect_mesh(gc + "/stl_box_binary.stl");
+    EXPECT_EQ(box.vertices, 8);
+    EXPECT_EQ(box.edges, 18);
+    EXPECT_TRUE(box.closed_manifold());
+    EXPECT_EQ(box.bbox_max[0] - box.bbox_min[0], 10.0);
+  }
   // halftunnel: quads with a boundary.
   const MeshStats tunnel = inspect_mesh(igl + "/halftunnel.off");
   EXPECT_GT(tunnel.boundary_edges, 0);

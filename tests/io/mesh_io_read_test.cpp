@@ -34,6 +34,11 @@ TEST(MeshIoRead, EveryFormatReadsTheTetrahedronInFileOrder) {
   }
 }
 
+TEST(MeshIoRead, KnownExtensions) {
+  for (const char* p : {"a.obj", "b.OFF", "dir.x/c.Ply", "d.stl"}) EXPECT_TRUE(is_mesh_file(p)) << p;
+  for (const char* p : {"a.xyz", "obj", "a.obj.gz", "a."}) EXPECT_FALSE(is_mesh_file(p)) << p;
+}
+
 TEST(MeshIoRead, ExtensionIsCaseInsensitive) {
   const std::string path = temp_path("TET.OBJ");
   std::filesystem::copy_file(mesh_fixture("tetrahedron.obj"), path, std::filesystem::copy_options::overwrite_existing);

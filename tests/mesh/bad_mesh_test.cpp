@@ -40,12 +40,14 @@ TEST(BadMesh, RepairsTheReferenceMakesAreWarnings) {
   const PreparedMesh fin = prepare_mesh(mesh_fixture("nonmanifold_edge.obj"));
   EXPECT_EQ(fin.dropped_reused_half_edge, 1);
   EXPECT_EQ(fin.num_edges(), 5);
-  EXPECT_TRUE(has_warning(fin, "dropped 1 face (0-based id 2) reusing a directed edge"));
-  EXPECT_TRUE(has_warning(fin, "1 vertices are in no kept face"));  // the fin's apex
+  EXPECT_TRUE(has_warning(fin, "dropped 1 face (0-based id 2) that would be third faces on an edge (first: face 2 "
+                              "would be a third face on the edge between vertices 0 and 1)"));
+  EXPECT_TRUE(has_warning(fin, "1 vertex is in no kept face"));  // the fin's apex
 
   const PreparedMesh flipped = prepare_mesh(mesh_fixture("flipped_face.obj"));
   EXPECT_EQ(flipped.dropped_reused_half_edge, 1);
   EXPECT_EQ(flipped.mesh.num_faces(), 3);
+  EXPECT_TRUE(has_warning(flipped, "repeats the directed edge 0->1 of an earlier face"));
 
   const PreparedMesh flat = prepare_mesh(mesh_fixture("degenerate_face.obj"));
   EXPECT_EQ(flat.dropped_zero_area, 2);
@@ -63,6 +65,19 @@ TEST(BadMesh, RepairsTheReferenceMakesAreWarnings) {
   const PreparedMesh quads = prepare_mesh(io::read_mesh(mesh_fixture("quad.obj"), fan));
   EXPECT_TRUE(has_warning(quads, "split into triangles"));
   EXPECT_EQ(quads.num_edges(), 9);
+}
+
+TEST(BadMesh, StrictModeRefusesWhatTheReferenceWouldDrop) {
+  PrepareOptions strict;
+  strict.strict_manifold = true;
+  expect_error<Error>([&] { prepare_mesh(mesh_fixture("nonmanifold_edge.obj"), strict); },
+                      {"nonmanifold_edge.obj", "face 2 would be a third face on the edge between vertices 0 and 1",
+                       "strict_manifold"});
+  expect_error<Error>([&] { prepare_mesh(mesh_fixture("flipped_face.obj"), strict); },
+                      {"flipped_face.obj", "face 1 repeats the directed edge 0->1"});
+  expect_error<Error>([&] { prepare_mesh(mesh_fixture("degenerate_face.obj"), strict); },
+                      {"degenerate_face.obj", "face 4 has zero area"});
+  EXPECT_EQ(prepare_mesh(mesh_fixture("tetrahedron.obj"), strict).num_edges(), 6);
 }
 
 TEST(BadMesh, NothingLeftIsAnError) {

@@ -41,6 +41,18 @@ TEST(Dataset, ClassificationLayoutSortedByName) {
   for (int n : per_class) EXPECT_EQ(n, 16);
 }
 
+TEST(Dataset, ClassificationWithFewClassesAndErrors) {
+  const std::string cubes = shared_dataset("cubes");
+  if (cubes.empty()) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;
+  const MeshDataset d = list_classification(cubes, "test");
+  EXPECT_EQ(d.classes, (std::vector<std::string>{"lmfish", "tree"}));
+  EXPECT_EQ(d.samples.size(), 60u);
+  EXPECT_EQ(d.samples.front().label, 0);
+  EXPECT_EQ(d.samples.back().label, 1);
+  expect_error<IoError>([] { list_classification(std::string(GEOGRAD_TEST_DATA) + "/nowhere", "train"); },
+                        {"nowhere", "is not a directory"});
+}
+
 TEST(Dataset, SegmentationClassesFromClassesTxtOrFromTheLabels) {
   const std::string human = shared_dataset("human_seg"), chairs = shared_dataset("coseg_chairs");
   if (human.empty() || chairs.empty()) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;

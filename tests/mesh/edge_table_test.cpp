@@ -119,15 +119,22 @@ TEST(EdgeTable, FilterDropsZeroAreaAndReusedHalfEdgeFaces) {
   EXPECT_TRUE(f.dropped_reused_half_edge.empty());
   EXPECT_EQ(f.faces, std::vector<int32_t>(s.faces.begin(), s.faces.begin() + 12));
 
+  // Face 1 runs 0->1 like face 0: an orientation flip, not a third face.
   s = io::read_mesh(mesh_fixture("flipped_face.obj"));
   f = remove_non_manifolds(s.vertices, s.faces);
-  EXPECT_EQ(f.dropped_reused_half_edge, (std::vector<int64_t>{1}));
+  ASSERT_EQ(f.dropped_reused_half_edge.size(), 1u);
+  EXPECT_EQ(f.dropped_reused_half_edge[0].face, 1);
+  EXPECT_EQ(f.dropped_reused_half_edge[0].from, 0);
+  EXPECT_EQ(f.dropped_reused_half_edge[0].to, 1);
+  EXPECT_FALSE(f.dropped_reused_half_edge[0].third_face);
   EXPECT_EQ(f.faces.size(), 9u);
 
   // The third fin on an edge always repeats one of its two directions.
   s = io::read_mesh(mesh_fixture("nonmanifold_edge.obj"));
   f = remove_non_manifolds(s.vertices, s.faces);
-  EXPECT_EQ(f.dropped_reused_half_edge, (std::vector<int64_t>{2}));
+  ASSERT_EQ(f.dropped_reused_half_edge.size(), 1u);
+  EXPECT_EQ(f.dropped_reused_half_edge[0].face, 2);
+  EXPECT_TRUE(f.dropped_reused_half_edge[0].third_face);
 }
 
 TEST(EdgeTable, ThirdFaceOnAnEdgeIsAnErrorNamingTheEdge) {

@@ -7,6 +7,7 @@
 //   grid(n, m):     an open n x m patch (a boundary all round), 3nm + n + m edges
 //   with_valence3:  any of these with one face split at its centroid, so the new
 //                   vertex has valence 3
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -100,6 +101,25 @@ inline std::vector<mesh::MeshTopology> topologies(const std::vector<Soup>& soups
   std::vector<mesh::MeshTopology> b;
   for (const Soup& s : soups) b.push_back(topology(s));
   return b;
+}
+
+// The edge joining vertices u and v, or -1.
+inline int32_t edge_between(const mesh::MeshTopology& t, int32_t u, int32_t v) {
+  for (int32_t e = 0; e < t.num_edges(); ++e)
+    if ((t.edges[2 * e] == u && t.edges[2 * e + 1] == v) || (t.edges[2 * e] == v && t.edges[2 * e + 1] == u)) return e;
+  return -1;
+}
+
+// (1, E, 2) float64 features whose squared norms order the pool: the listed
+// edges get the given rows, every other edge a row with a norm above 8.
+inline Tensor keyed_features(int64_t E, const std::vector<std::pair<int32_t, std::array<double, 2>>>& rows,
+                             uint64_t seed = 1) {
+  Rng rng(seed);
+  Tensor x = Tensor::empty(Shape{1, E, 2}, DType::F64);
+  double* p = x.data<double>();
+  for (int64_t e = 0; e < E; ++e) p[2 * e] = 3 + rng.uniform(), p[2 * e + 1] = rng.uniform();
+  for (const auto& [e, v] : rows) p[2 * e] = v[0], p[2 * e + 1] = v[1];
+  return x;
 }
 
 // Uniform in [-1, 1), from its own generator (independent of the global one).

@@ -1,5 +1,5 @@
 // MeshPool invariants over several levels, in both modes: the pooled edge table
-// stays a consistent manifold with the same Euler characteristic, edge counts hit
+// stays a consistent manifold (no pinched vertex) with the same Euler characteristic, edge counts hit
 // the targets, groups and occurrences are well formed, pooled features are group
 // means, the input is untouched, results do not depend on the thread count, and
 // a 100k-edge mesh pools in well under seconds.
@@ -30,6 +30,7 @@ void expect_level_ok(const mesh::MeshTopology& before, const mesh::PoolResult& r
   const mesh::PoolHistory& h = *r.history[b];
   SCOPED_TRACE(before.source + " -> " + std::to_string(target));
   EXPECT_EQ(mesh::check_topology(t), "");
+  EXPECT_EQ(mesh::pinched_vertices(t), 0);
   EXPECT_EQ(mesh::euler_characteristic(t), mesh::euler_characteristic(before));
   const int64_t E0 = before.num_edges();
   const int64_t want = E0 <= target ? E0 : target;
@@ -76,6 +77,7 @@ TEST(MeshPool, KeepsAManifoldOverSeveralLevels) {
     for (const Case& c : cases) {
       std::vector<mesh::MeshTopology> level{topology(c.soup)};
       ASSERT_EQ(mesh::check_topology(level[0]), "");
+      ASSERT_EQ(mesh::pinched_vertices(level[0]), 0);
       uint64_t seed = 100;
       for (int64_t target : c.targets) {
         const Tensor x = random_tensor({1, level[0].num_edges(), 4}, DType::F32, seed++);
@@ -133,7 +135,7 @@ TEST(MeshPool, LeavesItsInputUntouchedAndSmallMeshesAsTheyAre) {
 TEST(MeshPool, SameResultAtEveryThreadCount) {
   const auto meshes = topologies({icosphere(3), torus(24, 16), with_valence3(icosphere(3), 5), grid(20, 14),
                                   icosphere(3), torus(30, 12)});
-  const Tensor x = random_tensor({6, 1920, 8}, DType::F32, 9);
+  const Tensor x = random_tensor({6, 1923, 8}, DType::F32, 9);
   const int before = num_threads();
   std::vector<mesh::PoolResult> runs;
   for (int threads : {1, 2, 2}) {

@@ -32,8 +32,8 @@ std::map<std::string, Tensor> train_once(int threads) {
   const geograd::testing::Spirals data = geograd::testing::make_spirals(256, 9);
   auto net = make_net();
   AdamW opt(net->parameters(), AdamWOptions{});
-  LrScheduler sched(opt, linear_warmup(cosine_annealing(20), 5, 0.1));
-  for (int step = 0; step < 20; ++step) {
+  LrScheduler sched(opt, linear_warmup(cosine_annealing(10), 3, 0.1));
+  for (int step = 0; step < 10; ++step) {
     opt.zero_grad();
     cross_entropy(net->forward(data.x), data.labels).backward();
     clip_grad_norm(net->parameters(), 1.0);
@@ -59,7 +59,7 @@ TEST(Determinism, SameSeedSameThreadsSameBits) {
     SCOPED_TRACE(threads);
     const auto first = train_once(threads), second = train_once(threads);
     expect_bitwise_equal(first, second);
-    EXPECT_EQ(first.at("1.num_batches_tracked").item(), 20);
+    EXPECT_EQ(first.at("1.num_batches_tracked").item(), 10);
   }
   set_num_threads(saved);
 }

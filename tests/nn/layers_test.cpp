@@ -30,7 +30,7 @@ void expect_near(const std::vector<double>& got, const std::vector<double>& want
 }
 }  // namespace
 
-TEST(BatchNorm, NamesMatchTorch) {
+TEST(BatchNormLayer, NamesMatchTorch) {
   BatchNorm bn(3);
   EXPECT_EQ(names(bn.named_parameters()), (std::vector<std::string>{"weight", "bias"}));
   EXPECT_EQ(names(bn.named_buffers()),
@@ -43,7 +43,7 @@ TEST(BatchNorm, NamesMatchTorch) {
   EXPECT_TRUE(bare.named_parameters().empty() && bare.named_buffers().empty());
 }
 
-TEST(BatchNorm, TrainingUpdatesRunningStatsEvalUsesThem) {
+TEST(BatchNormLayer, TrainingUpdatesRunningStatsEvalUsesThem) {
   BatchNorm bn(2);
   bn.to(DType::F64);
   bn(batch_a());
@@ -58,7 +58,7 @@ TEST(BatchNorm, TrainingUpdatesRunningStatsEvalUsesThem) {
   EXPECT_NEAR(y.to_vector<double>()[0], (5 - 0.3) / std::sqrt(rv0 + 1e-5), 1e-12);
 }
 
-TEST(BatchNorm, NoMomentumIsACumulativeAverage) {
+TEST(BatchNormLayer, NoMomentumIsACumulativeAverage) {
   BatchNormOptions o;
   o.momentum = std::nullopt;
   BatchNorm bn(2, o);
@@ -71,7 +71,7 @@ TEST(BatchNorm, NoMomentumIsACumulativeAverage) {
   EXPECT_EQ(bn.num_batches_tracked.item(), 2);
 }
 
-TEST(BatchNorm, WithoutRunningStatsEvalNormalisesByTheBatch) {
+TEST(BatchNormLayer, WithoutRunningStatsEvalNormalisesByTheBatch) {
   BatchNormOptions o;
   o.track_running_stats = false;
   BatchNorm bn(2, o);
@@ -83,7 +83,7 @@ TEST(BatchNorm, WithoutRunningStatsEvalNormalisesByTheBatch) {
   EXPECT_NEAR(train_out[6], 3 / std::sqrt(3.5 + 1e-5), 1e-12);
 }
 
-TEST(BatchNorm, ChecksChannelCount) {
+TEST(BatchNormLayer, ChecksChannelCount) {
   BatchNorm bn(3);
   EXPECT_THROW(bn(Tensor::zeros({4, 2})), ShapeError);
 }
@@ -116,7 +116,7 @@ TEST(GroupNormInstanceNormLayerNorm, ForwardMatchesTheOpsAndNamesMatchTorch) {
   EXPECT_NEAR(sq / 6, 1.0, 1e-4);  // biased variance 1 up to eps
 }
 
-TEST(Dropout, ActiveInTrainingIdentityInEval) {
+TEST(DropoutLayer, ActiveInTrainingIdentityInEval) {
   manual_seed(8);
   Dropout drop(0.25);
   const Tensor x = Tensor::ones({1000});

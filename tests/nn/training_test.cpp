@@ -5,6 +5,7 @@
 #include <chrono>
 #include <memory>
 
+#include "geograd/core/parallel.h"
 #include "geograd/nn/nn.h"
 #include "geograd/ops/loss.h"
 #include "geograd/optim/optim.h"
@@ -21,6 +22,10 @@ struct Outcome {
 
 Outcome fit_spirals(const std::function<std::unique_ptr<Optimizer>(std::vector<Tensor>)>& make_optimizer,
                     int steps) {
+  // One thread: these 400 x 64 products gain nothing from a second one, and on a
+  // loaded machine OpenMP's fork/join per small GEMM costs far more than the math.
+  const int saved_threads = num_threads();
+  set_num_threads(1);
   const auto start = std::chrono::steady_clock::now();
   manual_seed(0);
   const geograd::testing::Spirals data = geograd::testing::make_spirals(200, 7);
@@ -39,6 +44,7 @@ Outcome fit_spirals(const std::function<std::unique_ptr<Optimizer>(std::vector<T
   NoGradGuard no_grad;
   out.accuracy = geograd::testing::accuracy(net(data.x), data.labels);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  set_num_threads(saved_threads);
   return out;
 }
 
@@ -59,7 +65,7 @@ TEST(Training, MlpFitsSpiralsWithAdam) {
   report("Adam", o);
   EXPECT_GT(o.accuracy, 0.98);
   EXPECT_LT(o.last_loss, 0.1 * o.first_loss);
-  EXPECT_LT(o.seconds, 30.0);  // ~0.2 s on an idle core; generous for loaded or sanitizer runs
+  EXPECT_LT(o.seconds, 30.0);  // ~0.2-0.4 s measured; generous for loaded or sanitizer runs
 }
 
 TEST(Training, MlpFitsSpiralsWithSgdMomentum) {
@@ -73,5 +79,5 @@ TEST(Training, MlpFitsSpiralsWithSgdMomentum) {
   report("SGD momentum", o);
   EXPECT_GT(o.accuracy, 0.98);
   EXPECT_LT(o.last_loss, 0.1 * o.first_loss);
-  EXPECT_LT(o.seconds, 30.0);  // ~0.2 s on an idle core; generous for loaded or sanitizer runs
+  EXPECT_LT(o.seconds, 30.0);  // ~0.2-0.4 s measured; generous for loaded or sanitizer runs
 }

@@ -19,8 +19,8 @@ void add_neighbor_cases(std::vector<GradCase>& v) {
   v.push_back(op_case("gather_linear", "gather_linear_bias",
                       [] { return Inputs{rand_input({6, 3}), neighbours(5, 4, 6), rand_input({2, 12}), rand_input({2})}; },
                       [](const Inputs& in) { return gather_linear(in[0], in[1], in[2], in[3]); }));
-  // More rows than one block (32) in the forward pass.
-  v.push_back(op_case("gather_linear", "gather_linear_blocks_nobias",
+  // Several row blocks are covered by neighbor_linear_test.cpp (against the unfused ops).
+  v.push_back(op_case("gather_linear", "gather_linear_nobias",
                       [] { return Inputs{rand_input({9, 2}), neighbours(70, 3, 9), rand_input({3, 6})}; },
                       [](const Inputs& in) { return gather_linear(in[0], in[1], in[2]); }));
 }

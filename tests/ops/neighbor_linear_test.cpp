@@ -66,7 +66,7 @@ bool bitwise_equal(const Tensor& a, const Tensor& b) { return std::memcmp(a.raw_
 
 TEST(GatherLinear, EqualsIndexSelectReshapeLinear) {
   for (DType dt : {DType::F64, DType::F32}) {
-    Problem p = make_problem(1500, 2000, 4, 5, 7, dt);
+    Problem p = make_problem(2500, 3000, 4, 5, 7, dt);  // 3 row blocks each way
     const Result f = fused_run(p);
     const Result u = run(p, unfused);
     const double tol = dt == DType::F64 ? 1e-11 : 1e-3;

@@ -32,12 +32,18 @@ struct CheckpointInfo {
 
 // Writes model.state() and `info` atomically. Throws IoError (e.g. config_json that
 // is not a JSON object, or an `extra` key that shadows one of the keys above).
-void save_checkpoint(const std::string& path, const nn::Module& model, const CheckpointInfo& info);
+// `optimizer_state` (optim::Optimizer::state()) is stored beside the model under
+// names prefixed "optimizer.", so a resumed run continues where it stopped.
+void save_checkpoint(const std::string& path, const nn::Module& model, const CheckpointInfo& info,
+                     const std::map<std::string, Tensor>& optimizer_state = {});
 
 // Loads every tensor into `model` (strict: a missing or unexpected tensor, or a
 // shape mismatch, throws IoError naming the file and the tensor, and leaves the
 // model unchanged) and returns the metadata.
-CheckpointInfo load_checkpoint(const std::string& path, nn::Module& model);
+// Tensors named "optimizer.*" are not the model's: they go to `optimizer_state`
+// (prefix removed) when it is given, and are skipped otherwise.
+CheckpointInfo load_checkpoint(const std::string& path, nn::Module& model,
+                               std::map<std::string, Tensor>* optimizer_state = nullptr);
 
 // The metadata alone (reads only the header).
 CheckpointInfo read_checkpoint_info(const std::string& path);

@@ -60,7 +60,10 @@ struct MeshReadOptions {
   PolygonPolicy polygons = PolygonPolicy::Reject;
 };
 
-// Format chosen by the extension (.obj .off .ply .stl, any case). Throws IoError.
+// True for the extensions the readers know: .obj .off .ply .stl, any case.
+bool is_mesh_file(const std::string& path);
+
+// Format chosen by the extension. Throws IoError.
 PolygonSoup read_polygons(const std::string& path);
 TriangleSoup read_mesh(const std::string& path, const MeshReadOptions& options = {});
 // The second half of read_mesh, for callers that already hold polygons.

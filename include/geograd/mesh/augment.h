@@ -37,6 +37,11 @@ void scale_verts(std::vector<double>& vertices, Rng& rng);
 // faces: F x 3 (manifold, e.g. after remove_non_manifolds), changed in place.
 // Returns the number of edges flipped.
 int64_t flip_edges(const std::vector<double>& vertices, std::vector<int32_t>& faces, double p, Rng& rng);
+// The same with the visiting order given (a permutation of the E edge ids, in the
+// edge table's numbering) instead of drawn: the reference's rules, testable
+// against the reference with the same order.
+int64_t flip_edges(const std::vector<double>& vertices, std::vector<int32_t>& faces, double p,
+                   const std::vector<int>& order);
 
 // Moves mesh.vertices in place; points from edge_points(mesh). Returns the number
 // of vertices moved.

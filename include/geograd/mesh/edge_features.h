@@ -7,10 +7,11 @@
 //   angles   = acos(clip(N(v0 - v2) . N(v1 - v2))), acos(clip(N(v1 - v3) . N(v0 - v3))), sorted
 //   ratios   = height of apex v2 over base v0v1, and of v3 over v1v0, each over the
 //              base length, sorted
-// FeatureMode::Parity reproduces the reference bit for bit in formula: N(u) =
-// u / (|u| + 0.1) (the epsilon is added, not clamped, so features depend on the
-// mesh's scale: on unit-size meshes the dihedral is nearly constant), and the
-// projection length in the ratio is divided by |b - a| + 0.1.
+// FeatureMode::Parity is the reference's formulas (its output agrees to ~1e-13,
+// tests/mesh/reference_golden_test.cpp): N(u) = u / (|u| + 0.1) (the epsilon is
+// added, not clamped, so features depend on the mesh's scale: on unit-size
+// meshes the dihedral is nearly constant), and the projection length in the
+// ratio is divided by |b - a| + 0.1.
 // FeatureMode::Exact uses the true quantities (epsilon 0). A zero vector stays
 // zero instead of being divided (so a degenerate side reads as pi/2 for the
 // angles and the dihedral), and a zero-length base gives ratio 0.

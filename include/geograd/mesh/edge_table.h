@@ -26,10 +26,20 @@
 
 namespace geograd::mesh {
 
+// A face remove_non_manifolds dropped because its directed edge from -> to was
+// taken. If to -> from was taken too, the edge already had two faces and this
+// would have been a third (a non-manifold edge); otherwise the face duplicates
+// an earlier one or is oriented against its neighbour.
+struct DroppedFace {
+  int64_t face = 0;  // input face id
+  int32_t from = 0, to = 0;
+  bool third_face = false;
+};
+
 struct FaceFilter {
-  std::vector<int32_t> faces;               // F' x 3, the kept faces in order
-  std::vector<int64_t> dropped_zero_area;   // input face ids
-  std::vector<int64_t> dropped_reused_half_edge;
+  std::vector<int32_t> faces;              // F' x 3, the kept faces in order
+  std::vector<int64_t> dropped_zero_area;  // input face ids
+  std::vector<DroppedFace> dropped_reused_half_edge;
 };
 
 // vertices: V x 3; faces: F x 3.

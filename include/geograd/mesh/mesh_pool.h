@@ -38,6 +38,8 @@ enum class PoolMode {
   // next level, where they add edge 0's endpoints to those link tests.
   parity,
   // Dead edges leave the ve lists at once: every link test sees the true 1-ring.
+  // And the link condition's boundary half: an interior edge whose endpoints
+  // are both on a boundary is not collapsed (it would pinch the mesh).
   exact,
 };
 

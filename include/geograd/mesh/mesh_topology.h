@@ -48,10 +48,18 @@ std::vector<int32_t> topology_faces(const MeshTopology& t);
 // Empty when t is a consistent manifold edge table, else a sentence naming the
 // first broken rule and the edge or vertex: neighbours in range and symmetric
 // through sides, each slot pair a triangle whose other two edges list it back,
-// the two faces of an edge distinct, no vertex pair used by two edges, every
-// vertex's faces one connected fan, and every edge in the ve lists of both its
-// endpoints.
+// the two faces of an edge distinct and consistently oriented (slots 0 and 2
+// touch opposite ends of the edge, as for any mesh the reference's
+// remove_non_manifolds kept), no vertex pair used by two edges, and every edge in
+// the ve lists of both its endpoints.
 std::string check_topology(const MeshTopology& t);
+
+// Vertices whose faces form more than one fan (two cones meeting at a point).
+// The reference's preparation lets them through (a few human_seg and COSEG
+// meshes have one). Pooling never creates one on a closed manifold mesh; on an
+// open one the reference's rules (PoolMode::parity) may merge two boundary
+// vertices into one, which PoolMode::exact refuses. t must pass check_topology.
+int64_t pinched_vertices(const MeshTopology& t);
 
 // V - E + F over the vertices edges use (2 for a closed sphere-like mesh).
 int64_t euler_characteristic(const MeshTopology& t);

@@ -6,9 +6,9 @@
 // augments training meshes only and caches 20 variants per mesh (variant 0
 // clean) -- that policy belongs to the caller.
 // Anything the reference would silently change or crash on is reported in
-// `warnings`: faces dropped by remove_non_manifolds (zero area, or a directed
-// half-edge already used: duplicated, inconsistently oriented or extra faces on
-// an edge), and vertices in no face. Parity features that are not finite (a
+// `warnings`: faces dropped by remove_non_manifolds (zero area; a third face on
+// an edge, named by its vertices; a duplicated or inconsistently oriented face),
+// and vertices in no face. Parity features that are not finite (a
 // zero-length edge) are an error naming the file, like the reference's
 // "bad features".
 #include <cstdint>
@@ -32,6 +32,10 @@ struct AugmentOptions {
 struct PrepareOptions {
   FeatureMode mode = FeatureMode::Parity;
   AugmentOptions augment;
+  // Refuse (geograd::Error naming the face and edge) instead of dropping the
+  // faces remove_non_manifolds would drop. Off by default: dropping is the
+  // reference's behaviour, and its label files were made after it.
+  bool strict_manifold = false;
 };
 
 struct PreparedMesh {

@@ -34,8 +34,11 @@ Tensor nll_loss(const Tensor& logp, const Tensor& target, const NllLossOptions& 
 // (no weights) for mean, D = 1 for sum.
 Tensor cross_entropy(const Tensor& logits, const Tensor& target, const CrossEntropyOptions& options = {});
 
-// pred, target: the same shape.
+// The element-wise losses below take pred and target of the same shape and dtype.
+
+// (pred - target)^2.
 Tensor mse_loss(const Tensor& pred, const Tensor& target, Reduction reduction = Reduction::Mean);
+// |pred - target|.
 Tensor l1_loss(const Tensor& pred, const Tensor& target, Reduction reduction = Reduction::Mean);
 // 0.5 d^2 / beta where |d| < beta, |d| - 0.5 beta elsewhere (l1 for beta = 0).
 Tensor smooth_l1_loss(const Tensor& pred, const Tensor& target, double beta = 1.0,

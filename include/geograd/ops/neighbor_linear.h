@@ -8,7 +8,7 @@
 // with G[n, k, :] = sum of g[m, :] over the (m, k) with nbr[m, k] == n (built per
 // block of source rows through a CSR reverse index, summed in ascending m),
 //   dX[n]  = sum_k G[n, k, :] W_k          one GEMM per block of n
-//   dW_k   = sum_n G[n, k, :]^T X[n]       one GEMM per block, per-thread partials
+//   dW_k^T = sum_n X[n]^T G[n, k, :]       one GEMM per block, per-thread partials
 // where W_k = weight[:, k*C : (k+1)*C]. Deterministic for a given thread count.
 #include <vector>
 

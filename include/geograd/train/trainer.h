@@ -34,12 +34,15 @@ class Task {
   virtual StepResult train_batch(const std::vector<int64_t>& indices, int epoch) = 0;
   // Metrics on the test split; "accuracy" (a fraction) picks the best checkpoint.
   virtual std::map<std::string, double> evaluate() = 0;
-  // Writes the model with its metadata; `extra` is added to the metadata.
-  virtual void save(const std::string& path, const std::map<std::string, std::string>& extra) = 0;
+  // Writes the model with its metadata (`extra` added) and, for the checkpoint a
+  // run resumes from, the optimiser's state.
+  virtual void save(const std::string& path, const std::map<std::string, std::string>& extra,
+                    const std::map<std::string, Tensor>& optimizer_state) = 0;
 };
 
 struct TrainerOptions {
-  int epochs = 1;
+  int epochs = 1;          // length of the schedule
+  int stop_after = 0;      // > 0: return after this epoch (the run can be resumed)
   int batch_size = 16;
   uint64_t seed = 0;
   std::string out_path;  // MODEL.safetensors; empty = write nothing

@@ -4,7 +4,8 @@
 
 namespace geograd::models::meshcnn {
 
-void save_model(const std::string& path, const MeshModel& model, const std::map<std::string, std::string>& extra) {
+void save_model(const std::string& path, const MeshModel& model, const std::map<std::string, std::string>& extra,
+                const std::map<std::string, Tensor>& optimizer_state) {
   io::CheckpointInfo info = model.info;
   info.architecture = kArchitecture;
   info.config_json = to_json(model.net->config());
@@ -12,10 +13,10 @@ void save_model(const std::string& path, const MeshModel& model, const std::map<
   info.normalization = {{"mean", {model.stats.mean.begin(), model.stats.mean.end()}},
                         {"std", {model.stats.std.begin(), model.stats.std.end()}}};
   for (const auto& [k, v] : extra) info.extra[k] = v;
-  io::save_checkpoint(path, *model.net, info);
+  io::save_checkpoint(path, *model.net, info, optimizer_state);
 }
 
-MeshModel load_model(const std::string& path) {
+MeshModel load_model(const std::string& path, std::map<std::string, Tensor>* optimizer_state) {
   const io::CheckpointInfo info = io::read_checkpoint_info(path);
   GEOGRAD_CHECK_AS(IoError, info.architecture == kArchitecture, path, ": not a MeshCNN checkpoint (architecture '",
                    info.architecture, "')");
@@ -38,7 +39,7 @@ MeshModel load_model(const std::string& path) {
   m.stats.ninput_edges = config.ninput_edges;
   m.stats.mode = config.feature_mode;
   m.net = make_network(config);
-  m.info = io::load_checkpoint(path, *m.net);
+  m.info = io::load_checkpoint(path, *m.net, optimizer_state);
   m.class_names = info.class_names;
   return m;
 }

@@ -74,9 +74,9 @@ Tensor MeshSegmenter::forward(const Tensor& input, const std::vector<mesh::MeshT
     if (i < config_.pool_res.size()) {
       mesh::PoolResult pooled = mesh::mesh_pool(x, topo, config_.pool_res[i], pool_opt);
       levels.push_back({gemm, x, pooled.history, x.size(1)});
+      gemm = pooled.gemm();
       x = pooled.x;
       topo = std::move(pooled.meshes);
-      gemm = pooled.gemm();
     }
   }
   for (size_t i = 0; i + 1 < up_.size(); ++i) {

@@ -43,8 +43,9 @@ class MeshCnnTask : public train::Task {
     return {{"accuracy", r.accuracy}, {"edge_accuracy", r.edge_accuracy}, {"face_accuracy", r.face_accuracy}};
   }
 
-  void save(const std::string& path, const std::map<std::string, std::string>& extra) override {
-    save_model(path, model_, extra);
+  void save(const std::string& path, const std::map<std::string, std::string>& extra,
+            const std::map<std::string, Tensor>& optimizer_state) override {
+    save_model(path, model_, extra, optimizer_state);
   }
 
  private:
@@ -106,6 +107,13 @@ train::TrainSummary train_meshcnn(const TrainRequest& req) {
   NetConfig net = preset.net;
   net.feature_mode = req.feature_mode;
   net.pool_mode = req.pool_mode;
+  if (!req.ncf.empty()) net.ncf = req.ncf;
+  if (!req.pool_res.empty()) net.pool_res = req.pool_res;
+  if (req.resblocks) net.resblocks = *req.resblocks;
+  if (net.norm == NormKind::Group)
+    for (int64_t ch : net.ncf)
+      GEOGRAD_CHECK(ch % net.num_groups == 0, "--ncf ", ch, " is not a multiple of the ", net.num_groups,
+                    " groups of the group norm");
   TrainRecipe recipe = preset.recipe;
   if (req.epochs) {
     GEOGRAD_CHECK(*req.epochs >= 1, "--epochs must be at least 1");
@@ -138,10 +146,14 @@ train::TrainSummary train_meshcnn(const TrainRequest& req) {
   optim::Adam optimizer(model.net->parameters(), adam);
   optim::LrScheduler scheduler(optimizer, optim::meshcnn_linear_decay(recipe.niter, recipe.niter_decay));
   if (!req.resume_path.empty()) {
-    MeshModel resumed = load_model(req.resume_path);
+    std::map<std::string, Tensor> optimizer_state;
+    MeshModel resumed = load_model(req.resume_path, &optimizer_state);
     GEOGRAD_CHECK(to_json(resumed.net->config()) == to_json(net), req.resume_path,
                   " was trained with another configuration than this run");
+    GEOGRAD_CHECK(!optimizer_state.empty(), req.resume_path,
+                  " holds no optimiser state: resume from the MODEL.last.safetensors a run writes");
     model.net->load_state(resumed.net->state());
+    optimizer.load_state(optimizer_state);
     const auto epoch = resumed.info.extra.find("epoch");
     GEOGRAD_CHECK(epoch != resumed.info.extra.end(), req.resume_path, " does not record its epoch");
     scheduler.set_epoch(std::stoll(epoch->second));
@@ -150,6 +162,7 @@ train::TrainSummary train_meshcnn(const TrainRequest& req) {
   MeshCnnTask task(model, train_split, test_split, recipe, req.seed, req.fresh_augment);
   train::TrainerOptions opt;
   opt.epochs = recipe.epochs();
+  if (req.stop_after) opt.stop_after = *req.stop_after;
   opt.batch_size = recipe.batch_size;
   opt.seed = req.seed;
   opt.out_path = req.out_path;

@@ -22,8 +22,10 @@ struct MeshModel {
   io::CheckpointInfo info;  // as read (seed, version, extra such as the training epoch)
 };
 
-void save_model(const std::string& path, const MeshModel& model, const std::map<std::string, std::string>& extra = {});
+void save_model(const std::string& path, const MeshModel& model, const std::map<std::string, std::string>& extra = {},
+                const std::map<std::string, Tensor>& optimizer_state = {});
 // Throws geograd::IoError naming the file if it is not a MeshCNN checkpoint.
-MeshModel load_model(const std::string& path);
+// optimizer_state receives the optimiser state a training checkpoint carries.
+MeshModel load_model(const std::string& path, std::map<std::string, Tensor>* optimizer_state = nullptr);
 
 }  // namespace geograd::models::meshcnn

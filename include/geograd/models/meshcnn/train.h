@@ -19,11 +19,14 @@ struct TrainRequest {
   std::optional<int> batch_size;
   std::optional<double> lr;
   std::optional<int> num_aug;
+  std::vector<int64_t> ncf, pool_res;  // network overrides (empty = the preset's)
+  std::optional<int> resblocks;
   uint64_t seed = 0;
   bool fresh_augment = false;        // new augmentation every epoch instead of num_aug cached variants
   mesh::FeatureMode feature_mode = mesh::FeatureMode::Parity;
   mesh::PoolMode pool_mode = mesh::PoolMode::parity;
   std::string resume_path;           // a MODEL.last.safetensors to continue from
+  std::optional<int> stop_after;     // end this run after that epoch of the schedule (resume later)
   std::string cache_dir;             // where packed soft labels are unpacked (default: beside out_path)
   bool quiet = false;
 };

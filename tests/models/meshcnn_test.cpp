@@ -1,0 +1,178 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include "geograd/autograd/grad_mode.h"
+#include "geograd/core/random.h"
+#include "geograd/models/meshcnn/evaluate.h"
+#include "geograd/models/meshcnn/inference.h"
+#include "geograd/models/meshcnn/model_file.h"
+#include "geograd/models/meshcnn/train.h"
+#include "geograd/ops/ops.h"
+
+using namespace geograd;
+using namespace geograd::models::meshcnn;
+
+namespace {
+const std::string kShrec = std::string(GEOGRAD_REPO_DATA) + "/shrec_16_mini";
+const std::string kHuman = std::string(GEOGRAD_REPO_DATA) + "/human_seg_mini";
+const std::string kOut = std::string(GEOGRAD_BINARY_DIR) + "/models_test";
+
+NetConfig small_classifier(int64_t nclasses) {
+  NetConfig c = find_preset("shrec_16").net;
+  c.ncf = {16, 32};
+  c.pool_res = {600, 450};
+  c.num_groups = 4;
+  c.nclasses = nclasses;
+  return c;
+}
+
+std::vector<std::string> first_meshes(const mesh::MeshDataset& d, size_t n) {
+  std::vector<std::string> p;
+  for (size_t i = 0; i < n && i < d.samples.size(); ++i) p.push_back(d.samples[i].mesh_path);
+  return p;
+}
+}  // namespace
+
+TEST(MeshCnnConfig, PresetsRoundTripThroughJson) {
+  for (const Preset& p : presets()) {
+    NetConfig c = p.net;
+    c.nclasses = 5;
+    EXPECT_EQ(to_json(net_config_from_json(to_json(c))), to_json(c)) << p.name;
+  }
+  EXPECT_THROW(find_preset("nope"), Error);
+  EXPECT_THROW(net_config_from_json("{\"task\": \"classification\"}"), Error);
+  EXPECT_THROW(net_config_from_json("not json"), Error);
+}
+
+TEST(MeshCnnClassifier, ForwardShapeAndEveryParameterGetsAGradient) {
+  const mesh::MeshDataset d = mesh::list_classification(kShrec, "train");
+  NetConfig c = small_classifier(d.num_classes());
+  const mesh::FeatureStats stats = mesh::compute_feature_stats(first_meshes(d, 8), c.ninput_edges);
+  manual_seed(1);
+  MeshClassifier net(c);
+  std::vector<MeshInput> inputs;
+  for (const std::string& p : first_meshes(d, 3)) inputs.push_back(prepare_input(p, c, stats));
+  const MeshBatch batch = make_batch({&inputs[0], &inputs[1], &inputs[2]}, c.ninput_edges);
+  net.train();
+  const Tensor logits = net.forward(batch.x, batch.meshes);
+  ASSERT_EQ(logits.shape(), (Shape{3, d.num_classes()}));
+  sum(square(logits)).backward();
+  for (const auto& [name, p] : net.named_parameters()) {
+    ASSERT_TRUE(p.grad().defined()) << name;
+    double s = 0;
+    for (float g : p.grad().to_vector<float>()) s += std::abs(g);
+    EXPECT_GT(s, 0.0) << name;
+  }
+}
+
+TEST(MeshCnnModelFile, SaveLoadGivesTheSamePredictions) {
+  std::filesystem::create_directories(kOut);
+  const mesh::MeshDataset d = mesh::list_classification(kShrec, "test");
+  MeshModel model;
+  NetConfig c = small_classifier(d.num_classes());
+  model.stats = mesh::compute_feature_stats(first_meshes(d, 4), c.ninput_edges);
+  model.class_names = d.classes;
+  manual_seed(2);
+  model.net = make_network(c);
+  const std::string path = kOut + "/roundtrip.safetensors";
+  save_model(path, model);
+  MeshModel loaded = load_model(path);
+  const std::vector<std::string> files = first_meshes(d, 2);
+  const auto a = classify(model, files), b = classify(loaded, files);
+  for (size_t i = 0; i < files.size(); ++i) EXPECT_EQ(a[i].probabilities, b[i].probabilities);
+  EXPECT_EQ(loaded.class_names, d.classes);
+  // A file that is not a MeshCNN checkpoint is refused with its name.
+  try {
+    load_model(kShrec + "/alien/test/T106.obj");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("T106.obj"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MeshCnnSegmenter, OutputsOneRowPerPaddedEdge) {
+  const mesh::MeshDataset d = mesh::list_segmentation(kHuman, "test");
+  NetConfig c = find_preset("human_seg").net;
+  c.ncf = {8, 16, 16, 16};
+  c.resblocks = 1;
+  c.nclasses = d.num_classes();
+  const mesh::FeatureStats stats = mesh::compute_feature_stats(first_meshes(d, 2), c.ninput_edges);
+  manual_seed(3);
+  MeshSegmenter net(c);
+  MeshInput in = prepare_input(d.samples[0].mesh_path, c, stats);
+  const MeshBatch batch = make_batch({&in}, c.ninput_edges);
+  const Tensor out = net.forward(batch.x, batch.meshes);
+  EXPECT_EQ(out.shape(), (Shape{1, c.ninput_edges, c.nclasses}));
+  sum(square(out)).backward();
+  for (const auto& [name, p] : net.named_parameters()) EXPECT_TRUE(p.grad().defined()) << name;
+}
+
+TEST(MeshCnnMetrics, FaceLabelsFromEdges) {
+  // Two faces: edges (0, 1, 2) and (2, 3, 4).
+  const std::vector<int32_t> fe = {0, 1, 2, 2, 3, 4};
+  EXPECT_EQ(face_truth({1, 1, 0, 2, 3}, fe), (std::vector<int32_t>{1, 0}));  // majority; all different -> smallest
+  const std::vector<float> probs = {0.9f, 0.1f, 0.2f, 0.8f, 0.3f, 0.7f, 0.6f, 0.4f, 0.0f, 1.0f};  // E x 2
+  EXPECT_EQ(face_predictions(probs.data(), 2, fe), (std::vector<int32_t>{1, 1}));
+}
+
+namespace {
+TrainRequest small_run(const std::string& out, int epochs) {
+  TrainRequest req;
+  req.preset = "shrec_16";
+  req.data_dir = kShrec;
+  req.out_path = out;
+  req.epochs = epochs;
+  req.ncf = {16, 32};
+  req.pool_res = {600, 450};
+  req.batch_size = 8;
+  req.lr = 3e-3;
+  req.num_aug = 4;
+  req.seed = 7;
+  req.quiet = true;
+  return req;
+}
+}  // namespace
+
+TEST(MeshCnnTraining, LearnsTheShippedSubset) {
+  // A small network (a few seconds of training) on the shipped 6-class subset
+  // must clearly beat chance (1/6); a broken network stays there. Checkpoint,
+  // metrics and curves appear beside the output, and evaluating the best
+  // checkpoint reproduces its reported accuracy. (Full-size accuracy is measured
+  // by scripts/, see docs/results.md.)
+  std::filesystem::create_directories(kOut);
+  const TrainRequest req = small_run(kOut + "/mini.safetensors", 12);
+  const train::TrainSummary s = train_meshcnn(req);
+  ASSERT_EQ(s.epochs.size(), 12u);
+  EXPECT_LT(s.last().loss, 0.75 * s.epochs.front().loss);
+  EXPECT_GT(s.last().train_accuracy, 0.35);
+  EXPECT_GT(s.best_accuracy, 0.25);
+  for (const std::string& p : {req.out_path, train::last_checkpoint_path(req.out_path),
+                               train::metrics_path(req.out_path), train::curves_path(req.out_path)})
+    EXPECT_TRUE(std::filesystem::exists(p)) << p;
+  MeshModel best = load_model(req.out_path);
+  const MeshSplit test(mesh::list_classification(kShrec, "test"), best.net->config(), best.stats);
+  EXPECT_DOUBLE_EQ(evaluate(*best.net, test, 16).accuracy, s.best_accuracy);
+}
+
+TEST(MeshCnnTraining, ResumeContinuesBitForBit) {
+  std::filesystem::create_directories(kOut);
+  train_meshcnn(small_run(kOut + "/straight.safetensors", 4));
+  TrainRequest first = small_run(kOut + "/halves.safetensors", 4);
+  first.stop_after = 2;
+  train_meshcnn(first);
+  TrainRequest second = small_run(kOut + "/halves.safetensors", 4);
+  second.resume_path = train::last_checkpoint_path(second.out_path);
+  const train::TrainSummary rest = train_meshcnn(second);
+  ASSERT_EQ(rest.epochs.size(), 2u);
+  EXPECT_EQ(rest.epochs.front().epoch, 3);
+  MeshModel a = load_model(train::last_checkpoint_path(kOut + "/straight.safetensors"));
+  MeshModel b = load_model(train::last_checkpoint_path(second.out_path));
+  for (const auto& [name, t] : a.net->state()) {
+    const Tensor u = b.net->state().at(name);
+    EXPECT_EQ(0, std::memcmp(t.raw_data(), u.raw_data(), t.nbytes())) << name;
+  }
+}
