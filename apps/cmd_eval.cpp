@@ -6,7 +6,7 @@
 #include <ostream>
 
 #include "cli.h"
-#include "geograd/mesh/dataset.h"
+#include "geograd/models/meshcnn/data.h"
 #include "geograd/models/meshcnn/evaluate.h"
 #include "geograd/models/meshcnn/model_file.h"
 
@@ -31,10 +31,7 @@ Command add_eval_command(CLI::App& app, const Globals& globals) {
             MeshModel model = load_model(opt->model);
             const NetConfig& c = model.net->config();
             const std::string cache = opt->cache.empty() ? std::filesystem::temp_directory_path().string() : opt->cache;
-            const mesh::MeshDataset listing = c.task == TaskKind::Classification
-                                                  ? mesh::list_classification(opt->data, opt->split)
-                                                  : mesh::list_segmentation(opt->data, opt->split,
-                                                                            mesh::unpack_sseg(opt->data, cache));
+            const mesh::MeshDataset listing = list_split(c, opt->data, opt->split, cache);
             GEOGRAD_CHECK(listing.classes == model.class_names, opt->data, " has other classes than the model ",
                           opt->model, " was trained on");
             const MeshSplit split(listing, c, model.stats);

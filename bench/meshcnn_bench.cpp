@@ -3,7 +3,11 @@
 //   cls: shrec_16 preset (750 edges, batch 16);  seg: human_seg preset (2280, batch 12)
 //   train step = forward + backward + Adam; inference = forward under NoGradGuard;
 //   prep = read + edge table + features + normalisation, per mesh.
-// Meshes come from ../shared/data (the first training meshes, sorted by name).
+// Meshes: by default real ones from ../shared/data (shrec_16 with the shrec_16
+// preset, human_seg); with GEOGRAD_MESHCNN_BENCH_DATA=DIR the synthetic sets the
+// peer script times the reference on (DIR/cubes_syn with the cubes preset,
+// DIR/seg_syn), so both sides run on the same meshes (bench/run_meshcnn_bench.sh).
+#include <cstdlib>
 #include <memory>
 
 #include "bench_util.h"
@@ -26,11 +30,10 @@ struct Workload {
   std::vector<MeshInput> inputs;
   std::vector<int32_t> labels;  // classification: class ids; segmentation: B x ninput edge labels
 
-  Workload(const std::string& preset, const std::string& dataset, int batch) {
+  Workload(const std::string& preset, const std::string& root, int batch) {
     const Preset& p = find_preset(preset);
     net = p.net;
     recipe = p.recipe;
-    const std::string root = std::string(GEOGRAD_SHARED_DATA) + "/" + dataset;
     const mesh::MeshDataset d = net.task == TaskKind::Classification ? mesh::list_classification(root, "train")
                                                                       : mesh::list_segmentation(root, "train");
     net.nclasses = d.num_classes();
@@ -58,12 +61,16 @@ struct Workload {
   }
 };
 
+const char* peer_data() { return std::getenv("GEOGRAD_MESHCNN_BENCH_DATA"); }
+
 Workload& cls() {
-  static Workload w("shrec_16", "shrec_16", 16);
+  static Workload w = peer_data() ? Workload("cubes", std::string(peer_data()) + "/cubes_syn", 16)
+                                  : Workload("shrec_16", std::string(GEOGRAD_SHARED_DATA) + "/shrec_16", 16);
   return w;
 }
 Workload& seg() {
-  static Workload w("human_seg", "human_seg", 12);
+  static Workload w = peer_data() ? Workload("human_seg", std::string(peer_data()) + "/seg_syn", 12)
+                                  : Workload("human_seg", std::string(GEOGRAD_SHARED_DATA) + "/human_seg", 12);
   return w;
 }
 

@@ -25,7 +25,6 @@ int num_threads() { return thread_count(); }
 void set_num_threads(int n) {
   GEOGRAD_CHECK(n >= 1, "thread count must be at least 1, got ", n);
   thread_count() = n;
-  Eigen::setNbThreads(n);
 }
 
 void init_threads_from_env() {
@@ -38,7 +37,8 @@ void init_threads_from_env() {
   }
 }
 
-// Honour GEOGRAD_NUM_THREADS in every program that links the library.
-static const bool threads_from_env = (init_threads_from_env(), true);
+// Honour GEOGRAD_NUM_THREADS in every program that links the library. Eigen
+// itself stays single-threaded: kernels::gemm splits products across threads.
+static const bool threads_from_env = (Eigen::setNbThreads(1), init_threads_from_env(), true);
 
 }  // namespace geograd

@@ -58,7 +58,7 @@ Tensor apply_maps(const mesh::EdgeMaps& maps, const Tensor& x, int64_t out_rows)
     using T = decltype(zero);
     const T* px = x.data<T>();
     T* po = out.data<T>();
-    const int64_t grain = std::max<int64_t>(1, 4096 / std::max<int64_t>(C, 1));
+    const int64_t grain = std::max<int64_t>(1, (int64_t{1} << 16) / std::max<int64_t>(C, 1));
     parallel_for(B * out_rows, grain, [&](int64_t i0, int64_t i1) {
       for (int64_t i = i0; i < i1; ++i) {
         const int64_t b = i / out_rows, r = i % out_rows;
@@ -87,10 +87,8 @@ Tensor MeshEdgeMap::forward(const Tensor& x) {
 
 std::vector<Tensor> MeshEdgeMap::backward(const Tensor& g, Needs need) {
   if (!need[0]) return {Tensor()};
-  mesh::EdgeMaps t(maps->size());
-  parallel_for(static_cast<int64_t>(t.size()), 1, [&](int64_t b0, int64_t b1) {
-    for (int64_t b = b0; b < b1; ++b) t[b] = (*maps)[b].transposed();
-  });
+  mesh::EdgeMaps t;  // O(nnz) each: not worth a parallel region
+  for (const mesh::EdgeMap& m : *maps) t.push_back(m.transposed());
   return {apply_maps(t, g, in_rows)};
 }
 

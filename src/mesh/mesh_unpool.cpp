@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "for_each_mesh.h"
-
 namespace geograd::mesh {
 
 UnpoolResult mesh_unpool(const Tensor& x, const std::vector<std::shared_ptr<const PoolHistory>>& history,
@@ -20,8 +18,8 @@ UnpoolResult mesh_unpool(const Tensor& x, const std::vector<std::shared_ptr<cons
                         "' was pooled from ", h.edges_before, " to ", h.edges_after, " edges, which does not fit x ",
                         x.shape().str(), " unpooled to ", rows, " rows");
   }
-  auto maps = std::make_shared<EdgeMaps>(static_cast<size_t>(B));
-  detail::for_each_mesh(B, [&](int64_t b) { (*maps)[b] = unpool_map(*history[b]); });
+  auto maps = std::make_shared<EdgeMaps>();
+  for (const auto& h : history) maps->push_back(unpool_map(*h));
   UnpoolResult r;
   r.x = mesh_edge_map(x, std::move(maps), rows);
   r.gemm = Tensor::full(Shape{B, rows, 4}, -1, DType::I32);

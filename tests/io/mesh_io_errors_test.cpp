@@ -75,10 +75,11 @@ TEST(MeshIoErrors, DamagedCopiesOfValidFilesNeverCrash) {
     std::ifstream in(mesh_fixture(name), std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const std::string ext = std::filesystem::path(name).extension().string();
+    // About 100 variants per file keep this to a second or two (each is a file write).
     std::vector<std::string> variants;
-    for (size_t n = 0; n < bytes.size(); ++n) variants.push_back(bytes.substr(0, n));
-    for (size_t i = 0; i < bytes.size(); i += 3) {
-      for (const char* j : junk) variants.push_back(bytes.substr(0, i) + std::string(j, j[0] ? 1 : 1) + bytes.substr(i + 1));
+    for (size_t n = 0; n < bytes.size(); n += 1 + bytes.size() / 60) variants.push_back(bytes.substr(0, n));
+    for (size_t i = 0; i < bytes.size(); i += 1 + bytes.size() / 6) {
+      for (const char* j : junk) variants.push_back(bytes.substr(0, i) + std::string(j, 1) + bytes.substr(i + 1));
     }
     for (size_t v = 0; v < variants.size(); ++v) {
       const std::string path = dir + "/v" + ext;

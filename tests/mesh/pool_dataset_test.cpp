@@ -10,6 +10,8 @@
 // 360 (0139, a genus-1 chair, cannot reach 300 with these keys).
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include "geograd/mesh/dataset.h"
 #include "geograd/mesh/meshcnn_prepare.h"
 #include "geograd/mesh/mesh_unpool.h"
@@ -110,3 +112,31 @@ TEST(PoolDatasets, HumanSeg) { pool_dataset({"human_seg", true, 2280, {1800, 135
 TEST(PoolDatasets, CosegAliens) { pool_dataset({"coseg_aliens", true, 2280, {1800, 1350, 600}}); }
 TEST(PoolDatasets, CosegVases) { pool_dataset({"coseg_vases", true, 1500, {1050, 600, 300}}); }
 TEST(PoolDatasets, CosegChairs) { pool_dataset({"coseg_chairs", true, 1500, {1050, 600, 360}}); }
+
+// A real 100k-edge mesh (the Stanford bunny: 104,288 edges, holes, isolated
+// vertices) through one level: seconds at most, memory linear in E.
+TEST(PoolDatasets, StanfordBunnyOneLevel) {
+  const std::string root = shared_dataset("common-3d-test-models");
+  if (root.empty()) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;
+  const mesh::PreparedMesh p = mesh::prepare_mesh(root + "/data/stanford-bunny.obj");
+  const std::vector<mesh::MeshTopology> in{mesh::make_topology(p.mesh)};
+  const int64_t E = in[0].num_edges();
+  ASSERT_GT(E, 100000);
+  Tensor x = Tensor::zeros(Shape{1, E, 5}, DType::F32);
+  std::copy(p.features.begin(), p.features.end(), x.data<float>());
+  for (PoolMode mode : {PoolMode::parity, PoolMode::exact}) {
+    const auto start = std::chrono::steady_clock::now();
+    const mesh::PoolResult r = mesh::mesh_pool(x, in, 78000, {mode});
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const mesh::PoolHistory& h = *r.history[0];
+    std::printf("[ info ] bunny %s: %lld -> %lld edges in %.3f s (%lld collapses, %lld valence-3 removals), "
+                "%zu group entries\n", mode == PoolMode::parity ? "parity" : "exact", static_cast<long long>(E),
+                static_cast<long long>(h.edges_after), seconds, static_cast<long long>(h.collapses),
+                static_cast<long long>(h.triplet_removals), h.group_index.size());
+    EXPECT_LT(seconds, 5.0);
+    EXPECT_LE(h.edges_after, 78000);
+    EXPECT_GE(h.edges_after, 77998);
+    EXPECT_LT(h.group_index.size(), static_cast<size_t>(2 * E));
+    EXPECT_EQ(mesh::check_topology(r.meshes[0]), "");
+  }
+}

@@ -18,6 +18,15 @@ void set_num_threads(int n);
 // Reads GEOGRAD_NUM_THREADS if set (called once at start-up by the library).
 void init_threads_from_env();
 
+// True inside a parallel_for body (nested loops then run serially).
+inline bool omp_in_parallel_region() {
+#ifdef _OPENMP
+  return omp_in_parallel();
+#else
+  return false;
+#endif
+}
+
 // Calls body(begin, end) on disjoint chunks of [0, n). `grain` is the smallest
 // chunk that pays for a thread; below 2*grain the loop runs serially.
 template <class Body>

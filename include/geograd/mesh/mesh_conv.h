@@ -2,10 +2,6 @@
 // MeshConv (meshcnn.md §2): a learned linear map of each edge's symmetric
 // 1-ring features, one fused op (gather + symmetric functions + GEMM).
 //
-// x: (B, E, C) edge features, channels-last; gemm: (B, E, 4) int32 neighbours
-// (a, b, c, d) per edge, -1 where there is none; weight: (O, 5C); bias: (O) or
-// undefined -> (B, E, O):
-//   out[e] = W0 x[e] + W1 (x[a] + x[c]) + W2 (x[b] + x[d]) + W3 |x[a] - x[c]| + W4 |x[b] - x[d]| + bias
 // weight[o][c * 5 + k] multiplies feature k of channel c, in the reference's
 // order [e, a+c, b+d, |a-c|, |b-d|]: a PyTorch Conv2d(C, O, (1, 5)) weight
 // (O, C, 1, 5) loads by reshape alone. The output does not change when the two
@@ -19,11 +15,19 @@
 // Backward recomputes the 5C-wide rows block by block rather than keeping them
 // (they would be 5x the input); d|u|/du is sign(u), 0 at 0. Deterministic: fixed
 // blocks, the dX scatter runs serially within a mesh (meshes in parallel), and
-// per-group dW partials are summed in a fixed order.
+// per-group dW partials are summed in a fixed order, so the bits do not depend
+// on the thread count either -- except for a problem too small to split into
+// blocks (or, backward, a batch of one mesh), whose GEMMs kernels::gemm may
+// split across threads by itself.
 #include "geograd/ops/record.h"
 
-namespace geograd::ops {
+namespace geograd {
+namespace ops {
 
+// x: (B, E, C) edge features, channels-last; gemm: (B, E, 4) int32 neighbours
+// (a, b, c, d) per edge, -1 where there is none; weight: (O, 5C); bias: (O) or
+// undefined -> (B, E, O) = W0 x[e] + W1 (x[a] + x[c]) + W2 (x[b] + x[d]) +
+// W3 |x[a] - x[c]| + W4 |x[b] - x[d]| + bias.
 struct MeshConv {
   static constexpr const char* name = "mesh_conv";
   Tensor x, gemm, w;
@@ -32,12 +36,14 @@ struct MeshConv {
   std::vector<Tensor> backward(const Tensor& g, Needs n);
 };
 
-}  // namespace geograd::ops
+}  // namespace ops
 
-namespace geograd::mesh {
+namespace mesh {
 
+// The fused op above; see its shapes.
 inline Tensor mesh_conv(const Tensor& x, const Tensor& gemm, const Tensor& weight, const Tensor& bias = Tensor()) {
   return record(ops::MeshConv{}, x, gemm, weight, bias);
 }
 
-}  // namespace geograd::mesh
+}  // namespace mesh
+}  // namespace geograd

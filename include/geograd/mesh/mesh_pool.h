@@ -6,6 +6,8 @@
 // ties to the lower id, computed once (no re-keying); an edge that fails the
 // checks is dropped for good. Since the keys never change, the reference's
 // heap pops are exactly the edges sorted by (key, id), which is what we walk.
+// Keys are summed in double (the reference sums float32), so two keys within
+// float32 rounding of each other may come out in the other order.
 // Checks, in the reference's order: a boundary anywhere in the 1-ring (a -1
 // among the 4 neighbours or in their rows); on side 0 then side 2, removal of a
 // valence-3 apex (its 3 edges go, e is re-linked to the two edges beyond, groups
@@ -84,7 +86,8 @@ EdgeMap unpool_map(const PoolHistory& h);
 
 }  // namespace geograd::mesh
 
-namespace geograd::ops {
+namespace geograd {
+namespace ops {
 
 // x: (B, N, C) rows of B meshes, channels-last; maps: B maps, map b reading rows
 // [0, input_rows) of x[b] (input_rows <= N) -> (B, M, C): out[b] = map_b x[b]
@@ -99,10 +102,12 @@ struct MeshEdgeMap {
   std::vector<Tensor> backward(const Tensor& g, Needs n);
 };
 
-}  // namespace geograd::ops
+}  // namespace ops
+}  // namespace geograd
 
 namespace geograd::mesh {
 
+// The op above, with constant maps shared by forward and backward.
 inline Tensor mesh_edge_map(const Tensor& x, std::shared_ptr<const EdgeMaps> maps, int64_t out_rows) {
   return record(ops::MeshEdgeMap{std::move(maps), out_rows}, x);
 }
@@ -111,7 +116,8 @@ struct PoolResult {
   Tensor x;                                             // (B, target, C), rows past a mesh's edges zero
   std::vector<MeshTopology> meshes;                     // the pooled topologies
   std::vector<std::shared_ptr<const PoolHistory>> history;  // one per mesh, for mesh_unpool
-  Tensor gemm() const { return gemm_table(meshes, x.size(1)); }  // (B, target, 4)
+  // The pooled meshes' neighbour tables (B, target, 4), as mesh_conv reads them.
+  Tensor gemm() const { return gemm_table(meshes, x.size(1)); }
 };
 
 // x: (B, E, C) features of the meshes (E >= every mesh's edge count; rows past

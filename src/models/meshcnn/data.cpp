@@ -1,6 +1,7 @@
 #include "geograd/models/meshcnn/data.h"
 
 #include <cstring>
+#include <filesystem>
 #include <unordered_map>
 
 #include "geograd/core/parallel.h"
@@ -109,6 +110,14 @@ const MeshInput& MeshSplit::training_variant(int64_t i, int epoch, const TrainRe
     slots[k] = prepare_input(examples_[i].path, config_, stats_, recipe.augment, &rng);
   }
   return slots[k];
+}
+
+mesh::MeshDataset list_split(const NetConfig& config, const std::string& root, const std::string& split,
+                             const std::string& cache_dir) {
+  if (config.task == TaskKind::Classification) return mesh::list_classification(root, split);
+  namespace fs = std::filesystem;
+  const bool soft = fs::is_directory(fs::path(root) / "sseg") || fs::is_regular_file(fs::path(root) / "sseg.tar.xz");
+  return mesh::list_segmentation(root, split, soft ? mesh::unpack_sseg(root, cache_dir) : "");
 }
 
 MeshBatch make_batch(const std::vector<const MeshInput*>& inputs, int64_t ninput_edges) {

@@ -89,12 +89,6 @@ class MeshCnnTask : public train::Task {
   bool fresh_;
 };
 
-mesh::MeshDataset list_split(const NetConfig& net, const std::string& root, const std::string& split,
-                             const std::string& cache_dir) {
-  if (net.task == TaskKind::Classification) return mesh::list_classification(root, split);
-  return mesh::list_segmentation(root, split, mesh::unpack_sseg(root, cache_dir));
-}
-
 std::vector<std::string> paths_of(const mesh::MeshDataset& d) {
   std::vector<std::string> p;
   for (const mesh::MeshSample& s : d.samples) p.push_back(s.mesh_path);

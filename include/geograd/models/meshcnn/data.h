@@ -46,6 +46,12 @@ MeshInput prepare_input(const std::string& path, const NetConfig& config, const 
 // F x 3 edge ids of the faces of a prepared mesh (edges (v0v1), (v1v2), (v2v0)).
 std::vector<int32_t> face_edge_ids(const mesh::EdgeMesh& mesh);
 
+// The samples of one split of a dataset folder in MeshCNN's layout for this task.
+// Segmentation soft labels are used when the folder has sseg/ or sseg.tar.xz
+// (unpacked under cache_dir); without them only hard-label metrics exist.
+mesh::MeshDataset list_split(const NetConfig& config, const std::string& root, const std::string& split,
+                             const std::string& cache_dir);
+
 class MeshSplit {
  public:
   // Prepares every sample of `listing` (in parallel). Segmentation needs .eseg
