@@ -18,7 +18,11 @@ option(GEOGRAD_INSTALL "Add the install rules (find_package(geograd CONFIG) supp
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  # CCACHE_NOHASHDIR: share objects between build trees even with -g (the
+  # consumer.add_subdirectory test builds geograd again in another directory).
+  # Such objects keep the first tree's compile directory in their debug info;
+  # source paths are absolute, so debuggers and sanitizers still find the code.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_NOHASHDIR=1 ${CCACHE_PROGRAM})
 endif()
 
 include(cmake/geograd_flags.cmake)

@@ -108,9 +108,7 @@ void inference(benchmark::State& state, Workload& w) {
   const bench::NoiseProbe probe;
   for (auto _ : state) benchmark::DoNotOptimize(net->forward(batch.x, batch.meshes));
   bench::report_common(state, probe);
-  state.counters["ms_per_mesh"] = benchmark::Counter(1e3 / static_cast<double>(w.inputs.size()),
-                                                     benchmark::Counter::kIsIterationInvariantRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["meshes"] = static_cast<double>(w.inputs.size());  // per-mesh time = real time / meshes
 }
 
 void prep(benchmark::State& state, Workload& w) {

@@ -2,8 +2,8 @@
 # Builds geograd and runs the whole test suite.
 #   bash scripts/test.sh              Release build in build/
 #   bash scripts/test.sh --sanitize   ASan + UBSan build in build-asan/
-# Exits non-zero if anything fails; the last line is ctest's count of passed and
-# failed tests.
+# Uses ccache when installed (see CMakeLists.txt). Exits non-zero if anything
+# fails; the last line is ctest's count of passed and failed tests.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,9 +22,7 @@ case "${1:-}" in
 esac
 
 bash "$root/scripts/setup-debian.sh"
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S "$root" -B "$build" -G Ninja "${config[@]}" "${launcher[@]}"
+cmake -S "$root" -B "$build" -G Ninja "${config[@]}"
 cmake --build "$build" -j"$(nproc)"
 cd "$build"
 set +e

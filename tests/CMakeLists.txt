@@ -29,3 +29,8 @@ foreach(dir ${test_dirs})
   target_precompile_headers(${target} PRIVATE <vector> <string> <gtest/gtest.h>)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
 endforeach()
+
+# The CLI tests run the `geograd` binary.
+if(TARGET geograd AND TARGET geograd_io_tests)
+  add_dependencies(geograd_io_tests geograd)
+endif()

@@ -28,7 +28,7 @@ def ours(path):
         name = b["name"].split("/")[0].replace("BM_meshcnn_", "")
         ms = b["real_time"] * {"ms": 1, "us": 1e-3, "ns": 1e-6}[b["time_unit"]]
         if name.endswith("inference"):
-            ms /= b["meshes"] if "meshes" in b else {"cls_inference": 16, "seg_inference": 12}[name]
+            ms /= b["meshes"]
         out[name] = (ms, b.get("other_cores", 0.0))
     return out
 

@@ -24,7 +24,5 @@ endif()
 foreach(mode IN LISTS modes)
   add_test(NAME consumer.${mode} COMMAND ${CMAKE_COMMAND} ${consumer_args} -DMODE=${mode} -P ${consumer_script})
   set_tests_properties(consumer.${mode} PROPERTIES
-    LABELS consumer TIMEOUT 900
-    # -g builds hash the working directory by default, which would defeat the cache
-    ENVIRONMENT "CCACHE_NOHASHDIR=1")
+    LABELS consumer TIMEOUT 900)
 endforeach()
