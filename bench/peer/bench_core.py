@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """PyTorch peer of geograd's core benchmarks: the same workloads on the same shapes.
 
-  python bench/peer/bench_core.py [--threads 2] [--quick] > torch.json
+  python bench/peer/bench_core.py [--threads 2] [--only REGEX] [--out FILE] [--quick]
 
 Workloads (keys of the printed JSON object; geograd's names in brackets):
   sgemm_nn/{64,256,1024}, sgemm_nt/1024  GFLOP/s of torch.mm(A, B[.t()], out=C)
@@ -18,11 +18,13 @@ Timing: warm-up, then `reps` samples (median reported); each sample repeats the
 call until it has run for at least `min_time` seconds. "other_cores" is the mean
 number of cores busy with other processes during the samples (from /proc/stat):
 the machine is shared, and a number taken while it is well above 0 is suspect.
-Prints one JSON object on stdout; progress goes to stderr.
+Writes one JSON object (to --out, else stdout); progress goes to stderr. --only
+runs the workloads whose key matches REGEX (the MLP's two keys come together).
 """
 import argparse
 import json
 import os
+import re
 import resource
 import statistics
 import sys
@@ -61,13 +63,19 @@ def log(*a):
     print(*a, file=sys.stderr, flush=True)
 
 
+def wanted(a, *keys):
+    return any(re.search(a.only, k) for k in keys)
+
+
 def bench_gemm(torch, res, a):
     for trans, sizes in (("nn", (64, 256, 1024)), ("nt", (1024,))):
         for n in sizes:
+            key = "sgemm_%s/%d" % (trans, n)
+            if not wanted(a, key):
+                continue
             A, B, C = torch.randn(n, n), torch.randn(n, n), torch.empty(n, n)
             Bop = B.t() if trans == "nt" else B
             t, other = measure(lambda: torch.mm(A, Bop, out=C), a.reps, a.min_time, warmup=3)
-            key = "sgemm_%s/%d" % (trans, n)
             res[key] = {"gflops": 2 * n ** 3 / t / 1e9, "ms": t * 1e3, "other_cores": other}
             log(key, "%.1f GFLOP/s" % res[key]["gflops"])
 
@@ -94,6 +102,8 @@ def make_mlp(torch):
 
 
 def bench_mlp(torch, res, a):
+    if not wanted(a, "mlp_train_step", "mlp_step_minor_faults"):
+        return
     step = make_mlp(torch)
     faults = []
     for _ in range(20):
@@ -110,6 +120,9 @@ def bench_mlp(torch, res, a):
 def bench_gather_linear(torch, res, a):
     F = torch.nn.functional
     for label, n, k in (("mesh", 12000, 5), ("knn", 16384, 20)):
+        modes = [m for m in ("fwd", "fwd_bwd") if wanted(a, "gather_linear_%s/%s" % (m, label))]
+        if not modes:
+            continue
         g = torch.Generator().manual_seed(1)
         c = cout = 64
         x = torch.randn(n, c, generator=g)
@@ -130,6 +143,8 @@ def bench_gather_linear(torch, res, a):
             F.linear(xg.index_select(0, nbr).view(n, k * c), wg, bg).backward(seed)
 
         for mode, fn in (("fwd", fwd), ("fwd_bwd", fwd_bwd)):
+            if mode not in modes:
+                continue
             t, other = measure(fn, a.reps, a.min_time)
             key = "gather_linear_%s/%s" % (mode, label)
             res[key] = {"ms": t * 1e3, "other_cores": other}
@@ -141,6 +156,8 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--reps", type=int, default=7)
     ap.add_argument("--min-time", type=float, default=0.25)
+    ap.add_argument("--only", default="", help="run only the workloads whose key matches this regex")
+    ap.add_argument("--out", help="write the JSON here instead of stdout")
     ap.add_argument("--quick", action="store_true", help="3 reps of 0.05 s (a smoke run, not a measurement)")
     a = ap.parse_args()
     if a.quick:
@@ -153,8 +170,12 @@ def main():
     bench_gemm(torch, res, a)
     bench_mlp(torch, res, a)
     bench_gather_linear(torch, res, a)
-    json.dump(res, sys.stdout, indent=1)
-    sys.stdout.write("\n")
+    text = json.dumps(res, indent=1) + "\n"
+    if a.out:
+        with open(a.out, "w") as f:
+            f.write(text)
+    else:
+        sys.stdout.write(text)
 
 
 if __name__ == "__main__":

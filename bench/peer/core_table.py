@@ -2,11 +2,12 @@
 """Markdown table of geograd's core benchmarks against the PyTorch peer.
 
   python3 bench/peer/core_table.py RESULTS_DIR
+  python3 bench/peer/core_table.py --noise FILE   (the largest other_cores in FILE)
 
 RESULTS_DIR (written by bench/run_core_bench.sh) holds Google Benchmark JSON
-files (gemm_bench.json, mlp_bench.json, gather_linear_bench.json,
-page_faults_bench.json; medians of repetitions) and the peer's output
-torch-default.json and torch-jemalloc.json (bench/peer/bench_core.py).
+files (geograd; medians of repetitions) and the peer's outputs
+torch-default*.json and torch-jemalloc*.json (bench/peer/bench_core.py), which
+are merged per allocator.
 Ratios are "how many times better geograd is": geograd / torch for GFLOP/s,
 torch / geograd for times. "noise" is the largest other_cores seen by either
 side for that row (cores busy with other processes; above ~0.25 the row is suspect).
@@ -21,8 +22,9 @@ SHAPES = {"0": "mesh", "1": "knn"}
 def geograd_results(d):
     """{canonical name: benchmark entry}: medians when there are repetitions."""
     out = {}
-    for f in sorted(d.glob("*_bench.json")):
-        for b in json.loads(f.read_text())["benchmarks"]:
+    for f in sorted(d.glob("*.json")):
+        data = json.loads(f.read_text())
+        for b in data.get("benchmarks", []):
             if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
                 continue
             name = b.get("run_name", b["name"])
@@ -31,6 +33,22 @@ def geograd_results(d):
             args = [SHAPES.get(p, p) if base.startswith("gather_linear") else p for p in parts[1:]]
             out["/".join([base] + args)] = b
     return out
+
+
+def peer_results(d, allocator):
+    merged = {}
+    for f in sorted(d.glob("torch-%s*.json" % allocator)):
+        merged.update(json.loads(f.read_text()))
+    return merged
+
+
+def max_noise(path):
+    """Largest other_cores of a geograd (Google Benchmark) or peer result file."""
+    data = json.loads(pathlib.Path(path).read_text())
+    # (a benchmark's stddev and cv aggregates are spreads, not noise levels)
+    entries = [b for b in data.get("benchmarks", []) if b.get("aggregate_name") not in ("stddev", "cv")]
+    entries = entries or [v for v in data.values() if isinstance(v, dict)]
+    return max([e.get("other_cores", 0) for e in entries] + [0])
 
 
 def ms(b):
@@ -53,12 +71,14 @@ def row(cells):
 
 
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--noise":
+        print("%.3f" % max_noise(sys.argv[2]))
+        return
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     d = pathlib.Path(sys.argv[1])
     g = geograd_results(d)
-    peers = {k: json.loads((d / ("torch-%s.json" % k)).read_text()) for k in ("default", "jemalloc")}
-    t_def, t_jem = peers["default"], peers["jemalloc"]
+    t_def, t_jem = peer_results(d, "default"), peer_results(d, "jemalloc")
 
     lines = ["geograd: %s threads; PyTorch: %s, %s threads. Ratio = how many times better geograd is"
              " (GFLOP/s: geograd / torch; times: torch / geograd)." % (
@@ -73,12 +93,9 @@ def main():
         lines.append(row([label, unit, fmt(gval), fmt(tv[0]), fmt(rs[0], 2), fmt(tv[1]), fmt(rs[1], 2),
                           "%.2f" % noise]))
 
-    for name in ("sgemm_nn/64", "sgemm_nn/256", "sgemm_nn/1024", "sgemm_nt/1024",
-                 "sgemm_nn_rowsplit/64", "sgemm_nn_rowsplit/256", "sgemm_nn_rowsplit/1024"):
+    for name in ("sgemm_nn/64", "sgemm_nn/256", "sgemm_nn/1024", "sgemm_nt/1024"):
         if name in g:
-            # the row-split experiment is compared with the same torch.mm
-            add(name, "GFLOP/s", g[name]["GFLOP/s"], name.replace("_rowsplit", ""), "gflops", True,
-                g[name].get("other_cores", 0))
+            add(name, "GFLOP/s", g[name]["GFLOP/s"], name, "gflops", True, g[name].get("other_cores", 0))
     if "mlp_train_step" in g:
         add("MLP train step (256 x [256, 3x1024, 10], Adam)", "ms", ms(g["mlp_train_step"]), "mlp_train_step", "ms",
             False, g["mlp_train_step"].get("other_cores", 0))
