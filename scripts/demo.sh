@@ -22,7 +22,7 @@ demo_job() {
   "$geograd" eval --model "$model" --data "$data"
   local meshes=()
   for class_dir in "$data"/*/; do
-    meshes+=("$(find "$class_dir/test" -name '*.obj' | sort | head -n 1)")
+    meshes+=("$(find "${class_dir%/}/test" -name '*.obj' | sort | head -n 1)")
   done
   "$geograd" classify --model "$model" "${meshes[@]}"
 }

@@ -35,6 +35,14 @@ def geograd_results(d):
     return out
 
 
+def eigen_simd(d):
+    for f in sorted(d.glob("*.json")):
+        simd = json.loads(f.read_text()).get("context", {}).get("eigen_simd")
+        if simd:
+            return simd
+    return "?"
+
+
 def peer_results(d, allocator):
     merged = {}
     for f in sorted(d.glob("torch-%s*.json" % allocator)):
@@ -80,9 +88,10 @@ def main():
     g = geograd_results(d)
     t_def, t_jem = peer_results(d, "default"), peer_results(d, "jemalloc")
 
-    lines = ["geograd: %s threads; PyTorch: %s, %s threads. Ratio = how many times better geograd is"
-             " (GFLOP/s: geograd / torch; times: torch / geograd)." % (
-                 int(next(iter(g.values()))["threads"]) if g else "?", t_def["impl"], t_def["threads"]), "",
+    lines = ["geograd: %s threads, Eigen SIMD %s; PyTorch: %s, %s threads. Ratio = how many times better"
+             " geograd is (GFLOP/s: geograd / torch; times: torch / geograd)." % (
+                 int(next(iter(g.values()))["threads"]) if g else "?", eigen_simd(d), t_def["impl"],
+                 t_def["threads"]), "",
              row(["workload", "unit", "geograd", "torch default", "ratio", "torch jemalloc", "ratio", "noise"]),
              row(["---"] * 8)]
 
