@@ -1,8 +1,9 @@
 // Minor page faults per training step (getrusage ru_minflt) of the MLP step of
 // bench/mlp_workload.h, from the very first step on. With the caching allocator
-// under every tensor, steps after the first should take no fresh pages from the
-// kernel. Prints the count of every step to stderr; the counters give the first
-// step, the second, and the largest count from the third step on.
+// under every tensor, a step in steady state takes no fresh pages from the kernel
+// (measured: the second step still maps ~1.5k pages, later ones at most 1).
+// Prints the count of every step to stderr; the counters give the first step, the
+// second, and the largest count from the third step on.
 #include <algorithm>
 #include <cstdio>
 #include <vector>

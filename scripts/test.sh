@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # Builds geograd and runs the whole test suite.
-#   bash scripts/test.sh              Release build in build/
-#   bash scripts/test.sh --sanitize   ASan + UBSan build in build-asan/
+#   bash scripts/test.sh              Release build in build/ (or $BUILD_DIR)
+#   bash scripts/test.sh --sanitize   ASan + UBSan build in build-asan/ (or $BUILD_DIR)
 # Uses ccache when installed (see CMakeLists.txt). Exits non-zero if anything
 # fails; the last line is ctest's count of passed and failed tests.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="$root/build"
+build="${BUILD_DIR:-$root/build}"
 config=(-DCMAKE_BUILD_TYPE=Release)
 case "${1:-}" in
   "") ;;
   --sanitize)
-    build="$root/build-asan"
+    build="${BUILD_DIR:-$root/build-asan}"
     # -O1 -g and no -DNDEBUG: readable stack traces, GEOGRAD_ASSERT checked, tests still quick.
     config=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DGEOGRAD_SANITIZE=ON)
     export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:check_initialization_order=1}"

@@ -31,6 +31,7 @@ def geograd_results(d):
             parts = [p for p in name.split("/") if ":" not in p and p != "real_time"]
             base = parts[0][3:] if parts[0].startswith("BM_") else parts[0]
             args = [SHAPES.get(p, p) if base.startswith("gather_linear") else p for p in parts[1:]]
+            b["noise"] = max_noise(f)  # the file's worst, as run_core_bench.sh judged it
             out["/".join([base] + args)] = b
     return out
 
@@ -104,10 +105,10 @@ def main():
 
     for name in ("sgemm_nn/64", "sgemm_nn/256", "sgemm_nn/1024", "sgemm_nt/1024"):
         if name in g:
-            add(name, "GFLOP/s", g[name]["GFLOP/s"], name, "gflops", True, g[name].get("other_cores", 0))
+            add(name, "GFLOP/s", g[name]["GFLOP/s"], name, "gflops", True, g[name]["noise"])
     if "mlp_train_step" in g:
         add("MLP train step (256 x [256, 3x1024, 10], Adam)", "ms", ms(g["mlp_train_step"]), "mlp_train_step", "ms",
-            False, g["mlp_train_step"].get("other_cores", 0))
+            False, g["mlp_train_step"]["noise"])
     for mode in ("fwd", "fwd_bwd"):
         for shape in ("mesh", "knn"):
             peer_key = "gather_linear_%s/%s" % (mode, shape)
@@ -115,7 +116,7 @@ def main():
                 name = "gather_linear_%s_%s/%s" % (impl, mode, shape)
                 if name in g:
                     add("%s %s, geograd %s" % (peer_key.split("/")[0], shape, impl.replace("_", "-")), "ms",
-                        ms(g[name]), peer_key, "ms", False, g[name].get("other_cores", 0))
+                        ms(g[name]), peer_key, "ms", False, g[name]["noise"])
 
     pf = g.get("mlp_step_minor_faults")
     if pf:
