@@ -8,23 +8,19 @@
 // entry near zero is not held to a relative bound it cannot meet in float32).
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <functional>
 #include <memory>
-#include <set>
 
-#include "geograd/io/safetensors.h"
 #include "geograd/nn/linear.h"
 #include "geograd/nn/mlp.h"
 #include "geograd/nn/norm.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/loss.h"
+#include "golden/golden_util.h"
 
 using namespace geograd;
 
 namespace {
-
-const std::string kGoldenDir = std::string(GEOGRAD_TEST_DATA) + "/../golden/data/";
 
 // torch: Linear(5,8,bias=False) BatchNorm1d(8) ReLU Linear(8,12) GroupNorm(3,12) GELU
 // Linear(12,12) LayerNorm(12) Linear(12,4), channels-last (B, N, C).
@@ -66,28 +62,6 @@ std::vector<GoldenCase> cases() {
   };
 }
 
-std::map<std::string, Tensor> with_prefix(const io::TensorFile& f, const std::string& prefix) {
-  std::map<std::string, Tensor> out;
-  for (const auto& [name, t] : f.tensors)
-    if (name.rfind(prefix, 0) == 0) out.emplace(name.substr(prefix.size()), t);
-  return out;
-}
-
-// max |got - want| <= rtol * max |want|, both compared in float64.
-void expect_close(const Tensor& got, const Tensor& want, double rtol, const std::string& what) {
-  ASSERT_TRUE(got.defined()) << what << " was not computed";
-  ASSERT_EQ(got.shape(), want.shape()) << what;
-  const std::vector<double> g = got.to(DType::F64).to_vector<double>(), w = want.to(DType::F64).to_vector<double>();
-  double scale = 0, err = 0;
-  size_t worst = 0;
-  for (size_t i = 0; i < w.size(); ++i) {
-    scale = std::max(scale, std::abs(w[i]));
-    if (std::abs(g[i] - w[i]) > err) err = std::abs(g[i] - w[i]), worst = i;
-  }
-  EXPECT_LE(err, rtol * scale) << what << ": max error " << err << " at element " << worst << " (got " << g[worst]
-                               << ", want " << w[worst] << "), scale " << scale;
-}
-
 class Golden : public ::testing::TestWithParam<std::tuple<GoldenCase, DType>> {};
 
 }  // namespace
@@ -95,11 +69,11 @@ class Golden : public ::testing::TestWithParam<std::tuple<GoldenCase, DType>> {}
 TEST_P(Golden, MatchesPyTorch) {
   const auto& [c, dtype] = GetParam();
   const double rtol = dtype == DType::F32 ? 1e-5 : 1e-10;
-  const io::TensorFile file = io::read_safetensors(kGoldenDir + c.name + ".safetensors");
+  const io::TensorFile file = golden::read_golden(c.name + ".safetensors");
   const auto& t = file.tensors;
 
   std::shared_ptr<nn::Layer> model = c.build();
-  model->load_state(with_prefix(file, "state."));  // strict: the architectures match name for name
+  model->load_state(golden::with_prefix(file, "state."));  // strict: the architectures match name for name
   model->to(dtype);
   model->train();
 
@@ -111,28 +85,11 @@ TEST_P(Golden, MatchesPyTorch) {
   const Tensor loss = cross_entropy(out, t.at("target"), loss_options);
   loss.backward();
 
-  expect_close(out, t.at("output"), rtol, "output");
-  expect_close(loss, t.at("loss"), rtol, "loss");
-  expect_close(x.grad(), t.at("grad.input"), rtol, "grad.input");
+  golden::expect_close(out, t.at("output"), rtol, "output");
+  golden::expect_close(loss, t.at("loss"), rtol, "loss");
+  golden::expect_close(x.grad(), t.at("grad.input"), rtol, "grad.input");
 
-  // Every gradient and buffer in the file is checked, and every parameter has one.
-  const auto grads = with_prefix(file, "grad.");
-  std::set<std::string> checked = {"input"};
-  for (const auto& [name, p] : model->named_parameters()) {
-    ASSERT_TRUE(grads.count(name)) << "no golden gradient for parameter " << name;
-    expect_close(p.grad(), grads.at(name), rtol, "grad." + name);
-    checked.insert(name);
-  }
-  EXPECT_EQ(checked.size(), grads.size()) << "the file has gradients for parameters geograd's model lacks";
-  const auto after = with_prefix(file, "state_after.");
-  EXPECT_EQ(after.size(), model->named_buffers().size());
-  for (const auto& [name, b] : model->named_buffers()) {
-    ASSERT_TRUE(after.count(name)) << "no golden value for buffer " << name;
-    if (b.dtype() == DType::I64)
-      EXPECT_EQ(b.to_vector<int64_t>(), after.at(name).to_vector<int64_t>()) << name;
-    else
-      expect_close(b, after.at(name), rtol, "state_after." + name);
-  }
+  golden::expect_model_matches(*model, file, rtol, "grad.", "state_after.", {"input"});
 }
 
 INSTANTIATE_TEST_SUITE_P(PyTorch, Golden,
