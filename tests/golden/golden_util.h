@@ -29,7 +29,9 @@ inline std::map<std::string, Tensor> with_prefix(const io::TensorFile& f, const 
   return out;
 }
 
-inline void expect_close(const Tensor& got, const Tensor& want, double rtol, const std::string& what) {
+// `atol` is added to the bound (for tensors whose true value is zero, see below).
+inline void expect_close(const Tensor& got, const Tensor& want, double rtol, const std::string& what,
+                         double atol = 0) {
   ASSERT_TRUE(got.defined()) << what << " was not computed";
   ASSERT_EQ(got.numel(), want.numel()) << what << ": got " << got.shape().str() << ", want " << want.shape().str();
   const std::vector<double> g = got.to(DType::F64).to_vector<double>(), w = want.to(DType::F64).to_vector<double>();
@@ -39,7 +41,7 @@ inline void expect_close(const Tensor& got, const Tensor& want, double rtol, con
     scale = std::max(scale, std::abs(w[i]));
     if (!(std::abs(g[i] - w[i]) <= err)) err = std::abs(g[i] - w[i]), worst = i;  // NaN counts as worst
   }
-  EXPECT_LE(err, rtol * scale) << what << ": max error " << err << " at element " << worst << " (got " << g[worst]
+  EXPECT_LE(err, rtol * scale + atol) << what << ": max error " << err << " at element " << worst << " (got " << g[worst]
                                << ", want " << w[worst] << "), scale " << scale;
 }
 
@@ -47,14 +49,20 @@ inline void expect_close(const Tensor& got, const Tensor& want, double rtol, con
 // matches, the file has no gradient the model lacks, and every buffer matches
 // "<buffer_prefix><name>" (integer buffers exactly). `inputs` names gradients of
 // the file that belong to inputs (checked by the caller), not to parameters.
+// Gradients also get an absolute allowance of rtol / 10 of the largest gradient
+// in the file: some are exactly zero in theory (a bias followed by a norm without
+// affine parameters) and only float noise on both sides.
 inline void expect_model_matches(const nn::Module& model, const io::TensorFile& file, double rtol,
                                  const std::string& grad_prefix, const std::string& buffer_prefix,
                                  std::set<std::string> inputs = {}) {
   const auto grads = with_prefix(file, grad_prefix);
   std::set<std::string> checked = std::move(inputs);
+  double largest = 0;
+  for (const auto& [name, g] : grads)
+    for (double v : g.to(DType::F64).to_vector<double>()) largest = std::max(largest, std::abs(v));
   for (const auto& [name, p] : model.named_parameters()) {
     ASSERT_TRUE(grads.count(name)) << "no golden gradient for parameter " << name;
-    expect_close(p.grad(), grads.at(name), rtol, grad_prefix + name);
+    expect_close(p.grad(), grads.at(name), rtol, grad_prefix + name, rtol / 10 * largest);
     checked.insert(name);
   }
   for (const auto& [name, g] : grads)

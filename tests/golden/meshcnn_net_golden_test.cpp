@@ -1,9 +1,11 @@
-// Golden test of a whole MeshCNN classifier against the reference implementation
+// Golden tests of whole MeshCNN networks against the reference implementation
 // itself (tests/golden/make_meshcnn_net_goldens.py ran ranahanocka/MeshCNN's
-// MeshConvNet in float32 on two SHREC meshes, training mode): geograd prepares
-// the same meshes, computes the same input features, and with the same weights
-// reproduces the logits, the loss, every parameter gradient and the BatchNorm
-// running statistics through two MResConv + GroupNorm + MeshPool levels.
+// MeshConvNet and MeshEncoderDecoder in float32, training mode, on real SHREC and
+// human_seg meshes): geograd prepares the same meshes, computes the same input
+// features, and with the same weights reproduces the logits, the loss, every
+// parameter gradient and the norm running statistics — through two MResConv +
+// GroupNorm + MeshPool levels (classifier) and a three-level U-Net with pooling,
+// unpooling and skips (segmenter).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -17,28 +19,41 @@
 using namespace geograd;
 using models::meshcnn::NetConfig;
 
-TEST(MeshcnnNetGolden, ClassifierStepMatchesReference) {
-  const io::TensorFile file = golden::read_golden("meshcnn_classifier.safetensors");
+namespace {
+
+NetConfig config_of(const io::TensorFile& file, const std::string& name) {
   const auto json = nlohmann::json::parse(file.metadata.at("config"));
-  NetConfig config;
-  config.ninput_edges = json["ninput_edges"];
-  config.ncf = json["ncf"].get<std::vector<int64_t>>();
-  config.pool_res = json["pool_res"].get<std::vector<int64_t>>();
-  config.resblocks = json["resblocks"];
-  config.num_groups = json["num_groups"];
-  config.fc_n = json["fc_n"];
-  config.nclasses = json["nclasses"];
+  NetConfig c;
+  c.task = name == "segmenter" ? models::meshcnn::TaskKind::Segmentation : models::meshcnn::TaskKind::Classification;
+  c.ninput_edges = json["ninput_edges"];
+  c.ncf = json["ncf"].get<std::vector<int64_t>>();
+  c.pool_res = json["pool_res"].get<std::vector<int64_t>>();
+  c.resblocks = json["resblocks"];
+  c.num_groups = json.value("num_groups", c.num_groups);
+  c.fc_n = json.value("fc_n", c.fc_n);
+  c.nclasses = json["nclasses"];
+  return c;
+}
+
+class MeshcnnNetGolden : public ::testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+TEST_P(MeshcnnNetGolden, TrainingStepMatchesReference) {
+  const io::TensorFile file = golden::read_golden("meshcnn_" + GetParam() + ".safetensors");
+  const NetConfig config = config_of(file, GetParam());
+  const Tensor& x_ref = file.tensors.at("x");
+  const int64_t B = x_ref.size(0), E = config.ninput_edges;
 
   std::vector<mesh::MeshTopology> meshes;
-  std::vector<double> features;
+  std::vector<double> features(static_cast<size_t>(B * E * 5), 0.0);
   for (const std::string rel : nlohmann::json::parse(file.metadata.at("meshes"))) {
     const std::string path = std::string(GEOGRAD_SHARED_DATA) + "/" + rel;
     if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data not found: " << path;
     const mesh::PreparedMesh prepared = mesh::prepare_mesh(path);
+    std::copy(prepared.features.begin(), prepared.features.end(), features.begin() + meshes.size() * E * 5);
     meshes.push_back(mesh::make_topology(prepared.mesh));
-    features.insert(features.end(), prepared.features.begin(), prepared.features.end());
   }
-  const Tensor& x_ref = file.tensors.at("x");
   // Our parity-mode features are the reference's input (float32 in the file).
   golden::expect_close(Tensor::from_vector(features, x_ref.shape()), x_ref, 1e-6, "input features");
 
@@ -49,7 +64,9 @@ TEST(MeshcnnNetGolden, ClassifierStepMatchesReference) {
   EXPECT_EQ(loaded.missing.size(), net->named_buffers().size()) << "a parameter is missing from the file";
   net->train();
   const Tensor logits = net->forward(x_ref, meshes);
-  const Tensor loss = cross_entropy(logits, file.tensors.at("labels").to(DType::I32));
+  CrossEntropyOptions ce;
+  ce.ignore_index = -1;
+  const Tensor loss = cross_entropy(logits, file.tensors.at("labels").to(DType::I32), ce);
   loss.backward();
   // float32 on both sides; the two implementations sum in different orders
   // (measured: at most 3e-6 of each tensor's largest magnitude).
@@ -58,3 +75,5 @@ TEST(MeshcnnNetGolden, ClassifierStepMatchesReference) {
   golden::expect_close(loss, file.tensors.at("loss"), rtol, "loss");
   golden::expect_model_matches(*net, file, rtol, "grad.", "buffer.");
 }
+
+INSTANTIATE_TEST_SUITE_P(Reference, MeshcnnNetGolden, ::testing::Values("classifier", "segmenter"));
