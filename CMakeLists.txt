@@ -30,6 +30,17 @@ include(cmake/geograd_dependencies.cmake)
 
 # --- the library ---------------------------------------------------------
 file(GLOB_RECURSE GEOGRAD_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+# The AMX bf16 GEMM: its instruction sets on that one file only (used after a runtime
+# CPU check), so GEOGRAD_PORTABLE builds still run on CPUs without AMX.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-mamx-tile -mamx-bf16 -mavx512bf16" GEOGRAD_HAVE_AMX_FLAGS)
+if(GEOGRAD_HAVE_AMX_FLAGS)
+  set_source_files_properties(src/tensor/gemm_bf16_amx.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512bw;-mavx512vl;-mavx512bf16;-mamx-tile;-mamx-bf16")
+else()
+  list(FILTER GEOGRAD_SOURCES EXCLUDE REGEX "gemm_bf16_amx\\.cpp$")
+  set_source_files_properties(src/tensor/gemm_bf16.cpp PROPERTIES COMPILE_DEFINITIONS GEOGRAD_NO_AMX)
+endif()
 add_library(geograd_core STATIC ${GEOGRAD_SOURCES})
 add_library(geograd::core ALIAS geograd_core)
 set_target_properties(geograd_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
@@ -43,6 +54,17 @@ target_link_libraries(geograd_core
   PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)
 target_compile_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_FLAGS} PRIVATE ${GEOGRAD_WARNINGS})
 target_link_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_LINK_FLAGS})
+# FLANN (kd-tree kNN, src/points/knn_kdtree.cpp only): its C++ API is header-only
+# templates, but the index's virtual save/load pull in LZ4 (liblz4-dev).
+find_path(FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)
+find_path(LZ4_INCLUDE_DIR lz4.h REQUIRED)
+find_library(LZ4_LIBRARY lz4 REQUIRED)
+target_link_libraries(geograd_core PRIVATE ${LZ4_LIBRARY})
+foreach(dir IN ITEMS ${FLANN_INCLUDE_DIR} ${LZ4_INCLUDE_DIR})
+  if(NOT dir IN_LIST CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES)  # -I/usr/include breaks #include_next
+    set_property(SOURCE src/points/knn_kdtree.cpp APPEND PROPERTY INCLUDE_DIRECTORIES ${dir})
+  endif()
+endforeach()
 
 if(GEOGRAD_BUILD_APPS)
   add_subdirectory(apps)

@@ -25,6 +25,7 @@ enum ExitCode : int {
 // Filled by the global flags before any command runs.
 struct Globals {
   int threads = 0;  // 0: keep the default (GEOGRAD_NUM_THREADS or all cores)
+  std::string precision;  // "fp32" or "bf16"; empty: keep the default (GEOGRAD_MATMUL_PRECISION or fp32)
   bool quiet = false;
 };
 

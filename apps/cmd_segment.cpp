@@ -1,7 +1,9 @@
 // geograd segment --model MODEL INPUT --out OUT.ply [--json]: per-edge and
 // per-face labels of a mesh, a coloured PLY (faces coloured by label) and, beside
 // it, OUT.eseg with one label per edge in MeshCNN's edge order (label values as
-// in the training data's .eseg files).
+// in the training data's .eseg files). With a point model (by the checkpoint's
+// architecture) the input is a point cloud or mesh, and OUT.ply holds the
+// model's points, each coloured by its label and carrying an int `label`.
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -10,8 +12,35 @@
 #include "geograd/io/atomic_file.h"
 #include "geograd/io/mesh_write.h"
 #include "geograd/models/meshcnn/inference.h"
+#include "geograd/models/points/inference.h"
 
 namespace geograd::cli {
+
+namespace {
+void segment_points(const std::string& model_path, const std::string& input, const std::string& ply, bool json,
+                    const Globals& globals) {
+  models::points::PointModel model = models::points::load_point_model(model_path);
+  const models::points::CloudSegmentation s = models::points::segment_file(model, input);
+  io::write_labelled_points_ply(ply, s.points, s.labels);
+  const size_t C = model.class_names.size();
+  std::vector<int64_t> count(C, 0);
+  for (int32_t l : s.labels) ++count[l];
+  if (json) {
+    nlohmann::ordered_json legend = nlohmann::ordered_json::array();
+    for (size_t c = 0; c < C; ++c)
+      legend.push_back(
+          {{"label", model.class_names[c]}, {"color", io::color_hex(io::label_color(c))}, {"points", count[c]}});
+    std::vector<std::string> names;
+    for (int32_t l : s.labels) names.push_back(model.class_names[l]);
+    print_json({{"file", input}, {"ply", ply}, {"legend", legend}, {"point_labels", names}});
+    return;
+  }
+  out() << input << ": " << s.labels.size() << " points\nlabel  colour   points\n";
+  for (size_t c = 0; c < C; ++c)
+    out() << model.class_names[c] << "      " << io::color_hex(io::label_color(c)) << "  " << count[c] << "\n";
+  log(globals) << "wrote " << ply << "\n";
+}
+}  // namespace
 
 Command add_segment_command(CLI::App& app, const Globals& globals) {
   struct Options {
@@ -19,13 +48,16 @@ Command add_segment_command(CLI::App& app, const Globals& globals) {
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand("segment", "Segment a mesh with a trained model");
+  CLI::App* sub = app.add_subcommand("segment", "Segment a mesh or point cloud with a trained model");
   sub->add_option("--model", opt->model, "A segmentation checkpoint (.safetensors)")->required();
-  sub->add_option("input", opt->input, "Mesh file (.obj .off .ply .stl)")->required();
+  sub->add_option("input", opt->input, "Mesh file (.obj .off .ply .stl), or a point cloud for point models")
+      ->required();
   sub->add_option("--out", opt->out, "Coloured mesh to write (.ply); labels go to the same name with .eseg")
       ->required();
   sub->add_flag("--json", opt->json, "Print labels, counts and the colour legend as JSON");
   return {sub, [opt, &globals] {
+            if (models::points::is_point_checkpoint(opt->model))
+              return segment_points(opt->model, opt->input, opt->out, opt->json, globals);
             models::meshcnn::MeshModel model = models::meshcnn::load_model(opt->model);
             const models::meshcnn::Segmentation s = models::meshcnn::segment(model, opt->input);
             std::vector<io::Rgb> colors;

@@ -1,6 +1,7 @@
 // geograd train --preset NAME --data DIR --out MODEL.safetensors [overrides]
-// Trains a model from a preset (MeshCNN's reference configurations) on a dataset
-// folder, with progress on stderr and a summary on stdout (--json for JSON).
+// Trains a model from a preset on a dataset folder, with progress on stderr and a
+// summary on stdout (--json for JSON). The preset picks the family: MeshCNN's
+// reference configurations, or a point model (dgcnn-*, pointnet-*, pointnet2-*).
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -8,32 +9,106 @@
 
 #include "cli.h"
 #include "geograd/models/meshcnn/train.h"
+#include "geograd/models/points/train.h"
 
 namespace geograd::cli {
 
+namespace {
+
+struct Options {
+  models::meshcnn::TrainRequest req;
+  std::string feature_mode = "parity", pool_mode = "parity";
+  int epochs = 0, batch = 0, num_aug = 0, resblocks = -1, stop_after = 0, points = 0, k = 0;
+  double lr = 0;
+  bool json = false;
+};
+
+// Flags of the other family are refused rather than silently ignored.
+void refuse(const CLI::App& sub, const std::vector<const char*>& flags, const std::string& preset, const char* family) {
+  for (const char* f : flags)
+    GEOGRAD_CHECK(sub.count(f) == 0, f, " does not apply to ", family, " presets such as '", preset, "'");
+}
+
+train::TrainSummary train_mesh_model(const Options& o, const CLI::App& sub, bool quiet) {
+  refuse(sub, {"--points", "--k"}, o.req.preset, "MeshCNN");
+  models::meshcnn::TrainRequest req = o.req;
+  if (o.epochs) req.epochs = o.epochs;
+  if (o.batch) req.batch_size = o.batch;
+  if (o.lr > 0) req.lr = o.lr;
+  if (o.num_aug) req.num_aug = o.num_aug;
+  if (o.resblocks >= 0) req.resblocks = o.resblocks;
+  if (o.stop_after) req.stop_after = o.stop_after;
+  req.feature_mode = mesh::parse_feature_mode(o.feature_mode);
+  req.pool_mode = o.pool_mode == "parity" ? mesh::PoolMode::parity : mesh::PoolMode::exact;
+  req.quiet = quiet;
+  return models::meshcnn::train_meshcnn(req);
+}
+
+train::TrainSummary train_point_model(const Options& o, const CLI::App& sub, bool quiet) {
+  refuse(sub, {"--num-aug", "--ncf", "--pool-res", "--resblocks", "--fresh-augment", "--features", "--pool"},
+         o.req.preset, "point-model");
+  models::points::PointTrainRequest req;
+  req.preset = o.req.preset;
+  req.data_dir = o.req.data_dir;
+  req.out_path = o.req.out_path;
+  if (o.epochs) req.epochs = o.epochs;
+  if (o.batch) req.batch_size = o.batch;
+  if (o.lr > 0) req.lr = o.lr;
+  if (o.points) req.num_points = o.points;
+  if (o.k) req.k = o.k;
+  if (o.stop_after) req.stop_after = o.stop_after;
+  req.seed = o.req.seed;
+  req.resume_path = o.req.resume_path;
+  req.quiet = quiet;
+  return models::points::train_points(req);
+}
+
+void print_summary(const train::TrainSummary& s, const std::string& preset, const std::string& model, bool json) {
+  const train::EpochRecord& last = s.last();
+  const double last_acc = last.test.count("accuracy") ? last.test.at("accuracy") : last.train_accuracy;
+  if (json) {
+    nlohmann::ordered_json j = {{"model", model},
+                                {"epochs", last.epoch},
+                                {"best_epoch", s.best_epoch},
+                                {"best_accuracy", s.best_accuracy},
+                                {"final_accuracy", last_acc},
+                                {"final_loss", last.loss},
+                                {"seconds", s.total_seconds}};
+    for (const auto& [k, v] : last.test) j["final_" + k] = v;
+    print_json(j);
+    return;
+  }
+  out() << "trained " << preset << " for " << last.epoch << " epochs in " << s.total_seconds << " s\n"
+        << "best test accuracy " << s.best_accuracy << " (epoch " << s.best_epoch << "), final " << last_acc << "\n"
+        << "model: " << model << "\n";
+}
+
+}  // namespace
+
 Command add_train_command(CLI::App& app, const Globals& globals) {
-  struct Options {
-    models::meshcnn::TrainRequest req;
-    std::string feature_mode = "parity", pool_mode = "parity";
-    int epochs = 0, batch = 0, num_aug = 0, resblocks = -1, stop_after = 0;
-    double lr = 0;
-    bool json = false;
-  };
   auto opt = std::make_shared<Options>();
   std::string presets;
   for (const auto& p : models::meshcnn::presets()) presets += (presets.empty() ? "" : ", ") + p.name;
-  CLI::App* sub = app.add_subcommand("train", "Train a model on a dataset folder (MeshCNN layout)");
+  for (const auto& p : models::points::point_presets()) presets += ", " + p.name;
+  CLI::App* sub = app.add_subcommand("train", "Train a model on a dataset folder (MeshCNN layout, or point clouds)");
   sub->add_option("--preset", opt->req.preset, "Configuration: " + presets)->required();
-  sub->add_option("--data", opt->req.data_dir, "Dataset root (<class>/{train,test}/*.obj or {train,test}/ + seg/)")
+  sub->add_option("--data", opt->req.data_dir,
+                  "Dataset root (<class>/{train,test}/<files>, <class>/<files> for point models, or {train,test}/ + "
+                  "seg/)")
       ->required()
       ->check(CLI::ExistingDirectory);
   sub->add_option("--out", opt->req.out_path, "Best checkpoint; MODEL.last.safetensors, MODEL.metrics.jsonl and "
                                               "MODEL.curves.svg are written beside it")
       ->required();
-  sub->add_option("--epochs", opt->epochs, "Total epochs (half at the initial lr, half decaying to 0)")
+  sub->add_option("--epochs", opt->epochs,
+                  "Total epochs (MeshCNN: half at the initial lr, half decaying to 0; point models: the schedule's "
+                  "length)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--batch", opt->batch, "Meshes per batch")->check(CLI::PositiveNumber);
-  sub->add_option("--lr", opt->lr, "Initial learning rate (Adam)")->check(CLI::PositiveNumber);
+  sub->add_option("--batch", opt->batch, "Meshes or clouds per batch")->check(CLI::PositiveNumber);
+  sub->add_option("--lr", opt->lr, "Initial learning rate")->check(CLI::PositiveNumber);
+  sub->add_option("--points", opt->points, "Point models: points per cloud")->check(CLI::PositiveNumber);
+  sub->add_option("--k", opt->k, "Point models (DGCNN): neighbours per point, itself included")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--num-aug", opt->num_aug, "Cached augmented variants per training mesh")->check(CLI::PositiveNumber);
   sub->add_option("--ncf", opt->req.ncf, "Channels per level (default: the preset's)")->expected(1, 16);
   sub->add_option("--pool-res", opt->req.pool_res, "Edges after each pool (default: the preset's)")->expected(1, 16);
@@ -50,36 +125,18 @@ Command add_train_command(CLI::App& app, const Globals& globals) {
   sub->add_option("--pool", opt->pool_mode, "Pooling rules: parity (as the reference) or exact")
       ->check(CLI::IsMember({"parity", "exact"}));
   sub->add_flag("--json", opt->json, "Print the summary as JSON");
-  return {sub, [opt, &globals] {
-            models::meshcnn::TrainRequest req = opt->req;
-            if (opt->epochs) req.epochs = opt->epochs;
-            if (opt->batch) req.batch_size = opt->batch;
-            if (opt->lr > 0) req.lr = opt->lr;
-            if (opt->num_aug) req.num_aug = opt->num_aug;
-            if (opt->resblocks >= 0) req.resblocks = opt->resblocks;
-            if (opt->stop_after) req.stop_after = opt->stop_after;
-            req.feature_mode = mesh::parse_feature_mode(opt->feature_mode);
-            req.pool_mode = opt->pool_mode == "parity" ? mesh::PoolMode::parity : mesh::PoolMode::exact;
-            req.quiet = globals.quiet;
-            const train::TrainSummary s = models::meshcnn::train_meshcnn(req);
-            const train::EpochRecord& last = s.last();
-            const double last_acc = last.test.count("accuracy") ? last.test.at("accuracy") : last.train_accuracy;
-            if (opt->json) {
-              nlohmann::ordered_json j = {{"model", req.out_path},
-                                          {"epochs", last.epoch},
-                                          {"best_epoch", s.best_epoch},
-                                          {"best_accuracy", s.best_accuracy},
-                                          {"final_accuracy", last_acc},
-                                          {"final_loss", last.loss},
-                                          {"seconds", s.total_seconds}};
-              for (const auto& [k, v] : last.test) j["final_" + k] = v;
-              print_json(j);
-              return;
+  return {sub, [opt, sub, presets, &globals] {
+            const bool point_model = models::points::is_point_preset(opt->req.preset);
+            if (!point_model) {
+              try {
+                models::meshcnn::find_preset(opt->req.preset);
+              } catch (const Error&) {
+                throw Error("unknown preset '" + opt->req.preset + "' (known: " + presets + ")");
+              }
             }
-            out() << "trained " << req.preset << " for " << last.epoch << " epochs in " << s.total_seconds << " s\n"
-                  << "best test accuracy " << s.best_accuracy << " (epoch " << s.best_epoch << "), final "
-                  << last_acc << "\n"
-                  << "model: " << req.out_path << "\n";
+            const train::TrainSummary s = point_model ? train_point_model(*opt, *sub, globals.quiet)
+                                                      : train_mesh_model(*opt, *sub, globals.quiet);
+            print_summary(s, opt->req.preset, opt->req.out_path, opt->json);
           }};
 }
 

@@ -9,6 +9,7 @@
 #include "cli.h"
 #include "geograd/core/build_info.h"
 #include "geograd/core/parallel.h"
+#include "geograd/tensor/gemm_bf16.h"
 
 namespace geograd::cli {
 #define GEOGRAD_COMMAND(name) Command add_##name##_command(CLI::App& app, const Globals& globals);
@@ -54,6 +55,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", version_text, "Print the versions of geograd and the libraries it was built with");
   app.add_option("--threads", globals.threads, "Worker threads (default: GEOGRAD_NUM_THREADS, else all cores)")
       ->check(CLI::Range(1, 4096));
+  app.add_option("--precision", globals.precision,
+                 "Float32 matrix products: fp32, or bf16 (inputs rounded to bfloat16, float32 sums, on Intel AMX; "
+                 "about 2-5x faster, ~3 significant digits per product input; default: GEOGRAD_MATMUL_PRECISION, "
+                 "else fp32)")
+      ->check(CLI::IsMember({"fp32", "bf16"}));
   app.add_flag("-q,--quiet", globals.quiet, "No logs or progress on stderr");
   app.require_subcommand(1);
   app.fallthrough();  // global flags may come after the subcommand
@@ -76,6 +82,9 @@ int main(int argc, char** argv) {
   }
   try {
     if (globals.threads > 0) geograd::set_num_threads(globals.threads);
+    if (!globals.precision.empty())
+      geograd::set_matmul_precision(globals.precision == "bf16" ? geograd::MatmulPrecision::bf16
+                                                                : geograd::MatmulPrecision::fp32);
     for (const Command& c : commands)
       if (*c.app) c.run();
     return kExitOk;

@@ -5,7 +5,11 @@ REFERENCE.jsonl: lines from ../shared/bench/peers/bench_meshcnn.py with an "allo
 field added; GEOGRAD.json: Google Benchmark JSON of bench/meshcnn_bench.
 """
 import json
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_results import fmt, gbench_ms  # noqa: E402
 
 
 def reference(path):
@@ -26,7 +30,7 @@ def ours(path):
     out = {}
     for b in json.load(open(path))["benchmarks"]:
         name = b["name"].split("/")[0].replace("BM_meshcnn_", "")
-        ms = b["real_time"] * {"ms": 1, "us": 1e-3, "ns": 1e-6}[b["time_unit"]]
+        ms = gbench_ms(b)
         if name.endswith("inference"):
             ms /= b["meshes"]
         out[name] = (ms, b.get("other_cores", 0.0))
@@ -47,7 +51,6 @@ def main():
     for key, label in rows:
         d, j = ref.get((key, "default")), ref.get((key, "jemalloc"))
         g, noise = geo.get(key, (None, 0))
-        fmt = lambda v: "-" if v is None else f"{v:.3g}"  # noqa: E731
         speed = "-" if g is None or j is None else f"{j / g:.1f}x"
         print(f"| {label} | {fmt(d)} | {fmt(j)} | {fmt(g)} | {speed} | {noise:.2f} |")
 

@@ -14,14 +14,24 @@ namespace {
 thread_local bool g_grad_enabled = true;
 std::atomic<int64_t> g_nodes_created{0};
 
-// Adds g into slot (a fresh copy the first time, so the slot owns its buffer).
-void accumulate(std::shared_ptr<TensorImpl>& slot, const Tensor& g) {
+// True when nothing but `g` itself reaches its values: no other handle to its
+// TensorImpl (another input's gradient, an op's saved tensor, the caller's seed)
+// and no other view of its buffer.
+bool uniquely_owned(const Tensor& g) {
+  return g.impl().use_count() == 1 && g.impl()->buffer.use_count() == 1;
+}
+
+// Adds g into slot. The first gradient reaching a slot becomes the slot when
+// nothing else holds it; otherwise it is copied, since later gradients are added
+// into the slot in place.
+void accumulate(std::shared_ptr<TensorImpl>& slot, Tensor&& g) {
   if (!slot) {
-    slot = g.clone().impl();
+    slot = uniquely_owned(g) ? g.impl() : g.clone().impl();
   } else {
     Tensor acc(slot);
     kernels::add_inplace(acc, g);
   }
+  g = Tensor();
 }
 
 // Owning pointers: releasing a node drops its inputs, which may be the last
@@ -92,12 +102,16 @@ void Tensor::backward(const Tensor& seed) const {
                       shape().str(), " ", dtype_name(dtype()));
   NoGradGuard no_grad;
   if (!impl_->grad_fn) {  // a leaf: its gradient is the seed
-    accumulate(impl_->grad, g);
+    accumulate(impl_->grad, std::move(g));
     return;
   }
   const std::vector<std::shared_ptr<Node>> order = topological_order(impl_->grad_fn);
   std::unordered_map<Node*, std::shared_ptr<TensorImpl>> pending;
-  pending[impl_->grad_fn.get()] = g.clone().impl();
+  // No copy of the seed: nothing accumulates into the root's slot (no node takes
+  // the root's output), and a backward passing it through to an input is copied
+  // there, since the caller still holds it.
+  pending[impl_->grad_fn.get()] = g.impl();
+  g = Tensor();
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     Node* node = it->get();
     auto found = pending.find(node);
@@ -111,6 +125,7 @@ void Tensor::backward(const Tensor& seed) const {
     for (size_t i = 0; i < node->inputs.size(); ++i)
       if (node->inputs[i]) bits |= uint64_t{1} << i;
     std::vector<Tensor> grads = node->backward(grad_out, Needs(bits));
+    grad_out = Tensor();  // so a gradient passed through as-is (add, reshape) can be taken over
     GEOGRAD_ASSERT(grads.size() == node->inputs.size());
     for (size_t i = 0; i < node->inputs.size(); ++i) {
       auto& in = node->inputs[i];
@@ -118,10 +133,11 @@ void Tensor::backward(const Tensor& seed) const {
       GEOGRAD_CHECK(grads[i].defined(), "op '", node->name(), "' produced no gradient for input ", i);
       GEOGRAD_CHECK_SHAPE(grads[i].shape() == in->shape, "op '", node->name(), "': gradient for input ",
                           i, " has shape ", grads[i].shape().str(), ", input has ", in->shape.str());
+      // Moved out, so the last of several inputs sharing one gradient can take it.
       if (in->grad_fn)
-        accumulate(pending[in->grad_fn.get()], grads[i]);
+        accumulate(pending[in->grad_fn.get()], std::move(grads[i]));
       else
-        accumulate(in->grad, grads[i]);
+        accumulate(in->grad, std::move(grads[i]));
     }
     node->release();
   }

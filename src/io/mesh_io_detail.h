@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "geograd/core/error.h"
 #include "geograd/io/mesh_io.h"
@@ -85,7 +86,9 @@ inline bool finite3(const double* p) { return std::isfinite(p[0]) && std::isfini
 // range-checked and coordinates finite.
 PolygonSoup parse_obj(const std::string& bytes, const std::string& path);
 PolygonSoup parse_off(const std::string& bytes, const std::string& path);
-PolygonSoup parse_ply(const std::string& bytes, const std::string& path);
+// `normals`: if given and the vertex element has nx, ny, nz, filled with V x 3
+// finite values (left empty otherwise).
+PolygonSoup parse_ply(const std::string& bytes, const std::string& path, std::vector<double>* normals = nullptr);
 PolygonSoup parse_stl(const std::string& bytes, const std::string& path);
 
 }  // namespace geograd::io::detail

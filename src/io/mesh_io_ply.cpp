@@ -1,6 +1,7 @@
 // PLY (ascii, binary_little_endian, binary_big_endian). Reads x/y/z of the
 // `vertex` element and the `vertex_indices` (or `vertex_index`) list of the
-// `face` element; every other element and property is read past and dropped.
+// `face` element (and nx/ny/nz when the caller asks: point clouds); every other
+// element and property is read past and dropped.
 #include <algorithm>
 #include <cstring>
 #include <vector>
@@ -174,7 +175,7 @@ int find_property(const PlyElement& e, std::initializer_list<const char*> names)
 
 }  // namespace
 
-PolygonSoup parse_ply(const std::string& bytes, const std::string& path) {
+PolygonSoup parse_ply(const std::string& bytes, const std::string& path, std::vector<double>* normals) {
   const PlyHeader h = parse_header(bytes, path);
   // Every row takes at least one byte: a larger count is a damaged header (and
   // must not drive an allocation).
@@ -191,12 +192,15 @@ PolygonSoup parse_ply(const std::string& bytes, const std::string& path) {
   bool have_vertex = false;
   for (const PlyElement& e : h.elements) {
     const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
-    int xyz[3] = {-1, -1, -1}, corners = -1;
+    int xyz[3] = {-1, -1, -1}, nxyz[3] = {-1, -1, -1}, corners = -1;
     if (is_vertex) {
       xyz[0] = find_property(e, {"x"}), xyz[1] = find_property(e, {"y"}), xyz[2] = find_property(e, {"z"});
       if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) fail(path, "the vertex element lacks x, y or z");
       have_vertex = true;
       s.vertices.resize(3 * static_cast<size_t>(e.count));
+      nxyz[0] = find_property(e, {"nx"}), nxyz[1] = find_property(e, {"ny"}), nxyz[2] = find_property(e, {"nz"});
+      if (!normals || nxyz[0] < 0 || nxyz[1] < 0 || nxyz[2] < 0) nxyz[0] = nxyz[1] = nxyz[2] = -1;
+      else normals->resize(3 * static_cast<size_t>(e.count));
     }
     if (is_face) {
       corners = find_property(e, {"vertex_indices", "vertex_index"});
@@ -213,6 +217,7 @@ PolygonSoup parse_ply(const std::string& bytes, const std::string& path) {
           if (!data.read(prop.type, value)) truncated(row);
           for (int k = 0; k < 3; ++k) {
             if (static_cast<int>(p) == xyz[k]) s.vertices[3 * row + k] = value;
+            if (static_cast<int>(p) == nxyz[k]) (*normals)[3 * row + k] = value;
           }
           continue;
         }
@@ -235,6 +240,7 @@ PolygonSoup parse_ply(const std::string& bytes, const std::string& path) {
         if (keep) s.face_offsets.push_back(static_cast<int64_t>(s.face_indices.size()));
       }
       if (is_vertex && !finite3(&s.vertices[3 * row])) fail(path, "vertex ", row, " has a NaN or infinite coordinate");
+      if (is_vertex && nxyz[0] >= 0 && !finite3(&(*normals)[3 * row])) fail(path, "vertex ", row, " has a NaN or infinite normal");
     }
   }
   if (!have_vertex) fail(path, "has no vertex element");

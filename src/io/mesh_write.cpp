@@ -51,4 +51,22 @@ void write_colored_ply(const std::string& path, const std::vector<double>& verti
   });
 }
 
+void write_labelled_points_ply(const std::string& path, const std::vector<double>& points,
+                               const std::vector<int32_t>& labels) {
+  GEOGRAD_CHECK_AS(IoError, points.size() == 3 * labels.size(), path, ": ", points.size() / 3, " points but ",
+                   labels.size(), " labels");
+  write_atomically(path, [&](std::ostream& out) {
+    out << "ply\nformat ascii 1.0\ncomment written by geograd\nelement vertex " << labels.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+           "property uchar blue\nproperty int label\nend_header\n";
+    char buf[128];
+    for (size_t i = 0; i < labels.size(); ++i) {
+      const Rgb c = label_color(labels[i]);
+      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g %u %u %u %d\n", points[3 * i], points[3 * i + 1],
+                    points[3 * i + 2], c[0], c[1], c[2], labels[i]);
+      out << buf;
+    }
+  });
+}
+
 }  // namespace geograd::io

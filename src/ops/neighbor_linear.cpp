@@ -82,11 +82,14 @@ std::vector<Tensor> GatherLinear::backward(const Tensor& g, Needs need) {
   if (has_bias && need[3]) gb = kernels::sum_to(g, Shape{Cout});
   if (!need[0] && !need[2]) return {gx, Tensor(), gw, gb};
 
+  // Entry (m, k) reads row n = nbr[m, k] through weight slice k: its bucket is
+  // key n * K + k (-1 for a -1 neighbour). Entries are numbered e = k * M + m, so
+  // within a bucket ascending e is ascending m, and m = e - k * M needs no division.
+  // Serial: a parallel region costs more than this loop when a core is busy elsewhere.
   const int32_t* pn = nbr.data<int32_t>();
-  // Bucket (n, k) holds the entries e = m * K + k with nbr[m, k] == n, ascending m.
-  const auto rev = detail::ReverseIndex::build_keyed(M * K, N * K, [pn, K](int64_t e) {
-    return pn[e] < 0 ? int64_t{-1} : int64_t{pn[e]} * K + e % K;
-  });
+  std::vector<int64_t> keys(static_cast<size_t>(M * K));
+  for (int64_t m = 0; m < M; ++m)
+    for (int64_t k = 0; k < K; ++k) keys[k * M + m] = pn[m * K + k] < 0 ? -1 : int64_t{pn[m * K + k]} * K + k;
   dispatch_floating(x.dtype(), name, [&](auto zero) {
     using T = decltype(zero);
     const T *pg = g.data<T>(), *px = x.data<T>(), *pw = w.data<T>();
@@ -103,34 +106,45 @@ std::vector<Tensor> GatherLinear::backward(const Tensor& g, Needs need) {
     const int64_t chunks = std::min<int64_t>(num_threads(), blocks);
     Tensor partial = need[2] ? Tensor::zeros(Shape{chunks, C, KO}, x.dtype()) : Tensor();
     parallel_for(chunks, 1, [&](int64_t c0, int64_t c1) {
-      for (int64_t c = c0; c < c1; ++c)
-        for (int64_t blk = blocks * c / chunks; blk < blocks * (c + 1) / chunks; ++blk) {
+      for (int64_t c = c0; c < c1; ++c) {
+        const int64_t blk0 = blocks * c / chunks, blk1 = blocks * (c + 1) / chunks;
+        // This chunk's buckets [lo, hi), built by the thread that uses them: bucket
+        // key - lo lists the entries of key in ascending e (so ascending m).
+        const int64_t lo = blk0 * R * K, hi = std::min(N, blk1 * R) * K;
+        const auto rev = detail::ReverseIndex::build_keyed(M * K, hi - lo, [&](int64_t e) {
+          return keys[e] >= lo && keys[e] < hi ? keys[e] - lo : int64_t{-1};
+        });
+        for (int64_t blk = blk0; blk < blk1; ++blk) {
           const int64_t n0 = blk * R, rows = std::min(N, n0 + R) - n0;
-          if (rev.offsets[n0 * K] == rev.offsets[(n0 + rows) * K]) {  // no entry reads these rows
+          if (rev.offsets[n0 * K - lo] == rev.offsets[(n0 + rows) * K - lo]) {  // no entry reads these rows
             if (need[0]) std::fill(gx.data<T>() + n0 * C, gx.data<T>() + (n0 + rows) * C, T(0));
             continue;
           }
           T* G = scratch<T>(static_cast<size_t>(R * KO));
-          for (int64_t key = n0 * K; key < (n0 + rows) * K; ++key) {
-            T* dst = G + (key - n0 * K) * Cout;
-            const int64_t j0 = rev.offsets[key], j1 = rev.offsets[key + 1];
-            if (j0 == j1) {
-              std::fill(dst, dst + Cout, T(0));
-              continue;
+          for (int64_t r = 0; r < rows; ++r)
+            for (int64_t k = 0; k < K; ++k) {
+              const int64_t key = (n0 + r) * K + k - lo;
+              T* dst = G + (r * K + k) * Cout;
+              const int64_t j0 = rev.offsets[key], j1 = rev.offsets[key + 1];
+              if (j0 == j1) {
+                std::fill(dst, dst + Cout, T(0));
+                continue;
+              }
+              const int64_t first_e = k * M;  // entry e is row e - k * M of g
+              const T* first = pg + (rev.positions[j0] - first_e) * Cout;
+              std::copy(first, first + Cout, dst);
+              for (int64_t j = j0 + 1; j < j1; ++j) {
+                const T* src = pg + (rev.positions[j] - first_e) * Cout;
+                for (int64_t o = 0; o < Cout; ++o) dst[o] += src[o];
+              }
             }
-            const T* first = pg + (rev.positions[j0] / K) * Cout;
-            std::copy(first, first + Cout, dst);
-            for (int64_t j = j0 + 1; j < j1; ++j) {
-              const T* src = pg + (rev.positions[j] / K) * Cout;
-              for (int64_t o = 0; o < Cout; ++o) dst[o] += src[o];
-            }
-          }
           if (need[0])
             kernels::gemm<T>(false, false, rows, C, KO, T(1), G, KO, wr.data<T>(), C, T(0), gx.data<T>() + n0 * C, C);
           if (need[2])  // as (C, K*Cout) = X^T G: measured faster with Eigen than G^T X
             kernels::gemm<T>(true, false, C, KO, rows, T(1), px + n0 * C, C, G, KO, T(1),
                              partial.data<T>() + c * C * KO, KO);
         }
+      }
     });
     if (need[2]) {  // sum the partials in chunk order, then back to (Cout, K*C)
       gw = Tensor::zeros(w.shape(), w.dtype());

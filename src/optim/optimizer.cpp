@@ -5,9 +5,34 @@
 
 namespace geograd::optim {
 
-Optimizer::Optimizer(std::vector<Tensor> params, double lr, const char* who)
-    : params_(std::move(params)), lr_(0), who_(who) {
-  set_lr(lr);
+std::vector<ParamGroup> decay_groups(const std::vector<Tensor>& params, double weight_decay) {
+  ParamGroup decay, no_decay;
+  decay.weight_decay = weight_decay;
+  no_decay.weight_decay = 0.0;
+  for (const Tensor& p : params) {
+    GEOGRAD_CHECK(p.defined(), "decay_groups: undefined parameter");
+    (p.dim() >= 2 ? decay : no_decay).params.push_back(p);
+  }
+  return {decay, no_decay};
+}
+
+namespace {
+void check_lr(const char* who, size_t g, double lr) {
+  GEOGRAD_CHECK(std::isfinite(lr) && lr >= 0, who, ": invalid learning rate ", lr, " for parameter group ", g);
+}
+}  // namespace
+
+Optimizer::Optimizer(std::vector<ParamGroup> groups, double lr, double weight_decay, const char* who) : who_(who) {
+  GEOGRAD_CHECK(std::isfinite(weight_decay) && weight_decay >= 0, who_, ": invalid weight_decay ", weight_decay);
+  for (size_t g = 0; g < groups.size(); ++g) {
+    Group group{params_.size(), 0, groups[g].lr.value_or(lr), groups[g].weight_decay.value_or(weight_decay)};
+    check_lr(who_, g, group.lr);
+    GEOGRAD_CHECK(std::isfinite(group.weight_decay) && group.weight_decay >= 0, who_, ": invalid weight_decay ",
+                  group.weight_decay, " for parameter group ", g);
+    for (Tensor& p : groups[g].params) params_.push_back(std::move(p));
+    group.end = params_.size();
+    groups_.push_back(group);
+  }
   std::set<const TensorImpl*> seen;
   for (size_t i = 0; i < params_.size(); ++i) {
     const Tensor& p = params_[i];
@@ -20,9 +45,21 @@ Optimizer::Optimizer(std::vector<Tensor> params, double lr, const char* who)
   }
 }
 
+double Optimizer::lr() const { return groups_.empty() ? 0.0 : groups_[0].lr; }
+
 void Optimizer::set_lr(double lr) {
-  GEOGRAD_CHECK(std::isfinite(lr) && lr >= 0, who_, ": invalid learning rate ", lr);
-  lr_ = lr;
+  for (size_t g = 0; g < groups_.size(); ++g) set_group_lr(g, lr);
+}
+
+const Optimizer::Group& Optimizer::group(size_t g) const {
+  GEOGRAD_CHECK(g < groups_.size(), who_, ": no parameter group ", g, " (there are ", groups_.size(), ")");
+  return groups_[g];
+}
+
+void Optimizer::set_group_lr(size_t g, double lr) {
+  group(g);
+  check_lr(who_, g, lr);
+  groups_[g].lr = lr;
 }
 
 void Optimizer::zero_grad() {

@@ -46,8 +46,9 @@ Schedule linear_warmup(Schedule inner, int64_t warmup_epochs, double start_facto
 }
 
 LrScheduler::LrScheduler(Optimizer& optimizer, Schedule schedule)
-    : optimizer_(optimizer), schedule_(std::move(schedule)), base_lr_(optimizer.lr()) {
+    : optimizer_(optimizer), schedule_(std::move(schedule)) {
   GEOGRAD_CHECK(schedule_ != nullptr, "LrScheduler: no schedule");
+  for (size_t g = 0; g < optimizer_.num_groups(); ++g) base_lrs_.push_back(optimizer_.group(g).lr);
   set_epoch(0);
 }
 
@@ -57,7 +58,8 @@ void LrScheduler::set_epoch(int64_t epoch) {
   GEOGRAD_CHECK(epoch >= 0, "LrScheduler: negative epoch ", epoch);
   epoch_ = epoch;
   // Schedules may dip a hair below zero through rounding (cosine at t_max).
-  optimizer_.set_lr(std::max(0.0, schedule_(base_lr_, epoch_)));
+  for (size_t g = 0; g < base_lrs_.size(); ++g)
+    optimizer_.set_group_lr(g, std::max(0.0, schedule_(base_lrs_[g], epoch_)));
 }
 
 }  // namespace geograd::optim

@@ -5,40 +5,41 @@
 
 namespace geograd::optim {
 
-SGD::SGD(std::vector<Tensor> params, const SGDOptions& options)
-    : Optimizer(std::move(params), options.lr, "SGD"), opt_(options), momentum_(params_.size()) {
+SGD::SGD(std::vector<ParamGroup> groups, const SGDOptions& options)
+    : Optimizer(std::move(groups), options.lr, options.weight_decay, "SGD"), opt_(options),
+      momentum_(params_.size()) {
   GEOGRAD_CHECK(opt_.momentum >= 0, "SGD: invalid momentum ", opt_.momentum);
-  GEOGRAD_CHECK(opt_.weight_decay >= 0, "SGD: invalid weight_decay ", opt_.weight_decay);
   GEOGRAD_CHECK(!opt_.nesterov || (opt_.momentum > 0 && opt_.dampening == 0),
                 "SGD: nesterov momentum requires a momentum and zero dampening");
 }
 
 void SGD::step() {
   NoGradGuard no_grad;
-  for (size_t i = 0; i < params_.size(); ++i) {
-    const Tensor g = grad_of(i);
-    if (!g.defined()) continue;
-    const bool first = opt_.momentum != 0 && !momentum_[i].defined();
-    if (first) momentum_[i] = Tensor::empty(params_[i].shape(), params_[i].dtype());
-    dispatch_floating(params_[i].dtype(), "SGD", [&](auto zero) {
-      using T = decltype(zero);
-      T* p = params_[i].data<T>();
-      const T* pg = g.data<T>();
-      T* buf = opt_.momentum != 0 ? momentum_[i].data<T>() : nullptr;
-      const T lr = T(lr_), wd = T(opt_.weight_decay), mom = T(opt_.momentum), keep = T(1 - opt_.dampening);
-      const bool nesterov = opt_.nesterov, decay = opt_.weight_decay != 0;
-      parallel_for(params_[i].numel(), kOptimGrain, [&](int64_t b, int64_t e) {
-        for (int64_t k = b; k < e; ++k) {
-          T d = decay ? pg[k] + wd * p[k] : pg[k];
-          if (buf) {
-            buf[k] = first ? d : mom * buf[k] + keep * d;
-            d = nesterov ? d + mom * buf[k] : buf[k];
+  for (const Group& group : groups_)
+    for (size_t i = group.begin; i < group.end; ++i) {
+      const Tensor g = grad_of(i);
+      if (!g.defined()) continue;
+      const bool first = opt_.momentum != 0 && !momentum_[i].defined();
+      if (first) momentum_[i] = Tensor::empty(params_[i].shape(), params_[i].dtype());
+      dispatch_floating(params_[i].dtype(), "SGD", [&](auto zero) {
+        using T = decltype(zero);
+        T* p = params_[i].data<T>();
+        const T* pg = g.data<T>();
+        T* buf = opt_.momentum != 0 ? momentum_[i].data<T>() : nullptr;
+        const T lr = T(group.lr), wd = T(group.weight_decay), mom = T(opt_.momentum), keep = T(1 - opt_.dampening);
+        const bool nesterov = opt_.nesterov, decay = group.weight_decay != 0;
+        parallel_for(params_[i].numel(), kOptimGrain, [&](int64_t b, int64_t e) {
+          for (int64_t k = b; k < e; ++k) {
+            T d = decay ? pg[k] + wd * p[k] : pg[k];
+            if (buf) {
+              buf[k] = first ? d : mom * buf[k] + keep * d;
+              d = nesterov ? d + mom * buf[k] : buf[k];
+            }
+            p[k] -= lr * d;
           }
-          p[k] -= lr * d;
-        }
+        });
       });
-    });
-  }
+    }
 }
 
 std::map<std::string, Tensor> SGD::state() const {

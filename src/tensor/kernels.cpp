@@ -1,7 +1,10 @@
 #include "geograd/tensor/kernels.h"
 
 #include <Eigen/Core>
+#include <type_traits>
 #include <vector>
+
+#include "geograd/tensor/gemm_bf16.h"
 
 namespace geograd::kernels {
 
@@ -78,6 +81,9 @@ void gemm_serial(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T 
   using ConstMap = Eigen::Map<const Mat, 0, Stride>;
   Eigen::Map<Mat, 0, Stride> C(c, m, n, Stride(ldc));
   if (m == 0 || n == 0) return;
+  if constexpr (std::is_same_v<T, float>) {
+    if (use_bf16_gemm(m, n, k)) return gemm_bf16(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+  }
   if (k == 0) {
     if (beta == T(0)) C.setZero(); else C *= beta;
     return;
@@ -103,7 +109,7 @@ constexpr double kParallelGemmWork = 1 << 21;
 }  // namespace
 
 // Threads split the GEMM themselves, deterministically for a given thread count:
-// rows of C (or columns, when C is short and wide) in contiguous slabs, each a
+// rows or columns of C (whichever side is longer) in contiguous slabs, each a
 // serial Eigen GEMM. Eigen's own OpenMP split is not used: its barriers collapse
 // when the machine is busy (measured: 8.8 ms serial vs 572 ms on 2 threads for a
 // 64 x 320 x 12000 product under load). A product with a small C and a long inner
@@ -121,13 +127,18 @@ void gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alpha, 
   // Element (i, j) of op(A) / op(B) as pointers into the stored matrices.
   auto a_at = [&](int64_t i, int64_t p) { return trans_a ? a + p * lda + i : a + i * lda + p; };
   auto b_at = [&](int64_t p, int64_t j) { return trans_b ? b + j * ldb + p : b + p * ldb + j; };
-  const int64_t slab_rows = 16;  // keep slabs a multiple of the micro-kernel height
-  if (m >= threads * slab_rows) {
+  const int64_t slab_rows = 16, slab_cols = 64;
+  // Every slab packs all of the operand it does not split, so split the longer
+  // side of C: rows when m >= n, columns otherwise (measured for 256 x 1024 x 1024:
+  // 267-270 GFLOP/s with columns, 250-254 with rows; 1024 x 1024 x 256: rows 264,
+  // columns 237-248).
+  const bool rows_fit = m >= threads * slab_rows, cols_fit = n >= threads * slab_cols;
+  if (rows_fit && (m >= n || !cols_fit)) {
     parallel_for(m, slab_rows, [&](int64_t r0, int64_t r1) {
       gemm_serial(trans_a, trans_b, r1 - r0, n, k, alpha, a_at(r0, 0), lda, b, ldb, beta, c + r0 * ldc, ldc);
     });
-  } else if (n >= threads * 64) {
-    parallel_for(n, 64, [&](int64_t c0, int64_t c1) {
+  } else if (cols_fit) {
+    parallel_for(n, slab_cols, [&](int64_t c0, int64_t c1) {
       gemm_serial(trans_a, trans_b, m, c1 - c0, k, alpha, a, lda, b_at(0, c0), ldb, beta, c + c0, ldc);
     });
   } else {

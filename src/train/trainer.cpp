@@ -28,6 +28,48 @@ nlohmann::json to_json(const EpochRecord& r) {
   return j;
 }
 
+EpochRecord from_json(const nlohmann::json& j) {
+  EpochRecord r;
+  r.epoch = j.at("epoch"), r.lr = j.at("lr"), r.loss = j.at("loss");
+  r.train_accuracy = j.at("train_accuracy"), r.seconds = j.at("seconds");
+  for (const auto& [k, v] : j.items())
+    if (k.rfind("test_", 0) == 0 && v.is_number()) r.test[k.substr(5)] = v;
+  return r;
+}
+
+double accuracy_of(const EpochRecord& r) { return r.test.count("accuracy") ? r.test.at("accuracy") : r.train_accuracy; }
+
+void record_epoch(TrainSummary& s, const EpochRecord& r) {
+  s.epochs.push_back(r);
+  if (s.best_epoch == 0 || accuracy_of(r) > s.best_accuracy) s.best_epoch = r.epoch, s.best_accuracy = accuracy_of(r);
+}
+
+// A resumed run continues the record of the run it resumes: epochs 1..`epoch` from
+// MODEL.metrics.jsonl, so the best checkpoint is replaced only by a better epoch and
+// the metrics and curves keep the whole history.
+void restore_history(const std::string& out_path, int64_t epoch, TrainSummary& s) {
+  std::ifstream in(metrics_path(out_path));
+  GEOGRAD_CHECK(in, "resuming at epoch ", epoch, " needs the run's history, ", metrics_path(out_path),
+                ", which cannot be read");
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line) && static_cast<int64_t>(s.epochs.size()) < epoch) {
+    ++line_no;
+    EpochRecord r;
+    try {
+      r = from_json(nlohmann::json::parse(line));
+    } catch (const nlohmann::json::exception& e) {
+      throw IoError(metrics_path(out_path) + ":" + std::to_string(line_no) + ": not an epoch record (" + e.what() +
+                    ")");
+    }
+    GEOGRAD_CHECK(r.epoch == line_no, metrics_path(out_path), ":", line_no, ": expected epoch ", line_no, ", found ",
+                  r.epoch);
+    record_epoch(s, r);
+  }
+  GEOGRAD_CHECK(static_cast<int64_t>(s.epochs.size()) == epoch, metrics_path(out_path), " records ", s.epochs.size(),
+                " epochs, but the checkpoint resumes after epoch ", epoch);
+}
+
 void write_outputs(const std::string& out_path, const TrainSummary& s) {
   std::string lines;
   for (const EpochRecord& r : s.epochs) lines += to_json(r).dump() + "\n";
@@ -58,6 +100,7 @@ TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& sc
   const int last_epoch = opt.stop_after > 0 ? std::min(opt.stop_after, opt.epochs) : opt.epochs;
   GEOGRAD_CHECK(scheduler.epoch() < last_epoch, "nothing to train: the run is at epoch ", scheduler.epoch(),
                 " and stops after epoch ", last_epoch);
+  if (scheduler.epoch() > 0 && !opt.out_path.empty()) restore_history(opt.out_path, scheduler.epoch(), summary);
   for (int epoch = static_cast<int>(scheduler.epoch()) + 1; epoch <= last_epoch; ++epoch) {
     // One generator per epoch, so a resumed run shuffles as an uninterrupted one.
     const std::vector<int> order = Rng(hash_draw(opt.seed ^ 0x5eedull, epoch)).permutation(static_cast<int>(n));
@@ -86,10 +129,9 @@ TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& sc
     for (const auto& [k, v] : rec.test) shown["test_" + k] = v;
     progress.end_epoch(shown);
     rec.seconds = progress.epoch_seconds();
-    summary.epochs.push_back(rec);
-    const double acc = rec.test.count("accuracy") ? rec.test.at("accuracy") : rec.train_accuracy;
-    const bool best = summary.best_epoch == 0 || acc > summary.best_accuracy;
-    if (best) summary.best_epoch = epoch, summary.best_accuracy = acc;
+    record_epoch(summary, rec);
+    const double acc = accuracy_of(rec);
+    const bool best = summary.best_epoch == epoch;
     if (!opt.out_path.empty()) {
       const std::map<std::string, std::string> meta{{"epoch", std::to_string(epoch)},
                                                     {"test_accuracy", std::to_string(acc)}};

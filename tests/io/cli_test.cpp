@@ -2,47 +2,27 @@
 // 2 usage error), results on stdout, one error line on stderr, `info` in text and
 // JSON. Needs the geograd target built (GEOGRAD_BINARY_DIR/apps/geograd).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "geograd/core/build_info.h"
 #include "geograd/io/checkpoint.h"
 #include "geograd/nn/linear.h"
-#include "io/io_test_util.h"
+#include "io/cli_fixture.h"
 
 using namespace geograd;
 using geograd::testing::read_bytes;
-using geograd::testing::ScratchDir;
+using geograd::testing::contains;
+using geograd::testing::Outcome;
 using geograd::testing::write_bytes;
 
 namespace {
 
-const std::string kBinary = std::string(GEOGRAD_BINARY_DIR) + "/apps/geograd";
-
-struct Outcome {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-class Cli : public ::testing::Test {
+class Cli : public geograd::testing::CliFixture {
  protected:
-  void SetUp() override {
-    ASSERT_TRUE(std::filesystem::exists(kBinary)) << kBinary << " is missing: build the geograd target first";
-  }
-  Outcome geograd(const std::string& args) {
-    const std::string out = dir.file("stdout"), err = dir.file("stderr");
-    const std::string cmd = "'" + kBinary + "' " + args + " >'" + out + "' 2>'" + err + "'";
-    const int status = std::system(cmd.c_str());
-    Outcome r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_bytes(out);
-    r.err = read_bytes(err);
-    return r;
-  }
+  Outcome geograd(const std::string& args) { return run(args); }
   std::string checkpoint() {
     struct Net : nn::Module {
       Net() {
@@ -57,10 +37,7 @@ class Cli : public ::testing::Test {
     io::save_checkpoint(path, net, info);
     return path;
   }
-  ScratchDir dir;
 };
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 }  // namespace
 

@@ -167,8 +167,8 @@ TEST(MeshCnnTraining, ResumeContinuesBitForBit) {
   TrainRequest second = small_run(kOut + "/halves.safetensors", 4);
   second.resume_path = train::last_checkpoint_path(second.out_path);
   const train::TrainSummary rest = train_meshcnn(second);
-  ASSERT_EQ(rest.epochs.size(), 2u);
-  EXPECT_EQ(rest.epochs.front().epoch, 3);
+  ASSERT_EQ(rest.epochs.size(), 4u);  // the two resumed from the metrics file, then epochs 3 and 4
+  EXPECT_EQ(rest.epochs[2].epoch, 3);
   MeshModel a = load_model(train::last_checkpoint_path(kOut + "/straight.safetensors"));
   MeshModel b = load_model(train::last_checkpoint_path(second.out_path));
   for (const auto& [name, t] : a.net->state()) {

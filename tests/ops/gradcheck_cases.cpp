@@ -29,6 +29,9 @@ const std::vector<GradCase>& op_cases() {
     add_norm_cases(v);
     add_loss_cases(v);
     add_mesh_cases(v);
+    add_edge_conv_cases(v);
+    add_points_cases(v);
+    add_fused_linear_norm_cases(v);
     return v;
   }();
   return cases;

@@ -65,6 +65,16 @@ TEST(OptimizerState, SgdWithMomentumResumesExactly) {
   });
 }
 
+TEST(OptimizerState, AdamWWithParamGroupsResumesExactly) {
+  expect_resume_is_exact([](std::vector<Tensor> p) {
+    optim::AdamWOptions o;
+    o.lr = 0.05;
+    auto groups = optim::decay_groups(p, 0.1);
+    groups[1].lr = 0.02;
+    return std::make_unique<optim::AdamW>(std::move(groups), o);
+  });
+}
+
 TEST(OptimizerState, MismatchedStateIsRefusedByName) {
   std::vector<Tensor> p = fresh_params();
   optim::Adam adam(p, {});

@@ -19,4 +19,9 @@ std::string color_hex(const Rgb& c);  // "#rrggbb"
 void write_colored_ply(const std::string& path, const std::vector<double>& vertices, const std::vector<int32_t>& faces,
                        const std::vector<Rgb>& face_colors);
 
+// A labelled point cloud: vertices only, each with `red green blue` uchar and an
+// int `label`. points: N x 3; labels: N (colour label_color(label)). Throws IoError.
+void write_labelled_points_ply(const std::string& path, const std::vector<double>& points,
+                               const std::vector<int32_t>& labels);
+
 }  // namespace geograd::io

@@ -3,9 +3,12 @@
 #include <array>
 
 #include "geograd/ops/ops.h"
+#include "geograd/ops/fused_linear_norm.h"
 // Registered ops declared outside ops/, next to the layers that use them.
 #include "geograd/mesh/mesh_conv.h"
 #include "geograd/mesh/mesh_pool.h"
+#include "geograd/points/edge_conv.h"
+#include "geograd/points/interpolate.h"
 
 namespace geograd {
 

@@ -5,7 +5,8 @@
 //   m = beta1 * m + (1 - beta1) * g
 //   v = beta2 * v + (1 - beta2) * g^2           (amsgrad: vmax = max(vmax, v), used below)
 //   p -= (lr / (1 - beta1^t)) * m / (sqrt(v) / sqrt(1 - beta2^t) + eps)
-// eps sits outside the square root, as in torch.
+// eps sits outside the square root, as in torch. lr and weight_decay are per
+// parameter group (the options give the defaults); one fused pass per parameter.
 #include "geograd/optim/optimizer.h"
 
 namespace geograd::optim {
@@ -25,14 +26,15 @@ struct AdamWOptions : AdamOptions {
 
 class Adam : public Optimizer {
  public:
-  Adam(std::vector<Tensor> params, const AdamOptions& options) : Adam(std::move(params), options, false, "Adam") {}
+  Adam(std::vector<Tensor> params, const AdamOptions& options) : Adam(one_group(std::move(params)), options) {}
+  Adam(std::vector<ParamGroup> groups, const AdamOptions& options) : Adam(std::move(groups), options, false, "Adam") {}
   void step() override;
   std::map<std::string, Tensor> state() const override;
   void load_state(const std::map<std::string, Tensor>& state) override;
   const AdamOptions& options() const { return opt_; }
 
  protected:
-  Adam(std::vector<Tensor> params, const AdamOptions& options, bool decoupled, const char* who);
+  Adam(std::vector<ParamGroup> groups, const AdamOptions& options, bool decoupled, const char* who);
 
  private:
   struct State {
@@ -47,7 +49,9 @@ class Adam : public Optimizer {
 class AdamW : public Adam {
  public:
   AdamW(std::vector<Tensor> params, const AdamWOptions& options = {})
-      : Adam(std::move(params), options, true, "AdamW") {}
+      : AdamW(one_group(std::move(params)), options) {}
+  AdamW(std::vector<ParamGroup> groups, const AdamWOptions& options = {})
+      : Adam(std::move(groups), options, true, "AdamW") {}
 };
 
 }  // namespace geograd::optim

@@ -1,14 +1,18 @@
 #pragma once
-// Optimiser base: a flat list of parameters (no param groups) and one learning
-// rate that schedulers set between steps. step() updates parameters in place
-// from their accumulated .grad() under NoGradGuard, element-parallel through
-// parallel_for; parameters without a gradient are skipped. Every update is
-// element-wise, so results do not depend on the thread count.
+// Optimiser base: parameters in torch-style groups, each with its own learning
+// rate and weight decay (e.g. no decay for norms and biases); a plain list of
+// parameters is one group. Schedulers set each group's learning rate between
+// steps. step() updates parameters in place from their accumulated .grad()
+// under NoGradGuard, element-parallel through parallel_for; parameters without a
+// gradient are skipped. Every update is element-wise, so results do not depend
+// on the thread count. Parameters are numbered across groups in order (group 0's
+// first), as torch numbers them in its state_dict; state() uses those numbers.
 //
 // The optimisers live in geograd/optim/, beside nn/ rather than inside it: they
 // act on any list of tensors (Module::parameters() or hand-made ones) and need
 // nothing from nn.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,9 +20,29 @@
 
 namespace geograd::optim {
 
+// One group as given to an optimiser: unset options take the optimiser's own.
+struct ParamGroup {
+  std::vector<Tensor> params;
+  std::optional<double> lr;
+  std::optional<double> weight_decay;
+};
+
+// All of `params` as one group with the optimiser's options.
+inline std::vector<ParamGroup> one_group(std::vector<Tensor> params) { return {ParamGroup{std::move(params), {}, {}}}; }
+
+// Two groups for `params`: tensors of rank >= 2 (weight matrices, kernels) with
+// `weight_decay`, and rank 0/1 tensors (biases, norm scales and shifts) without.
+std::vector<ParamGroup> decay_groups(const std::vector<Tensor>& params, double weight_decay);
+
 class Optimizer {
  public:
-  Optimizer(std::vector<Tensor> params, double lr, const char* who);
+  struct Group {
+    size_t begin, end;  // its parameters are params()[begin, end)
+    double lr;
+    double weight_decay;
+  };
+
+  Optimizer(std::vector<ParamGroup> groups, double lr, double weight_decay, const char* who);
   virtual ~Optimizer() = default;
   Optimizer(const Optimizer&) = delete;
   Optimizer& operator=(const Optimizer&) = delete;
@@ -31,8 +55,13 @@ class Optimizer {
   // Restores state(); names, shapes and dtypes must match this optimiser's parameters.
   virtual void load_state(const std::map<std::string, Tensor>& state) = 0;
   void zero_grad();
-  double lr() const { return lr_; }
+  // Group 0's learning rate (the only one without groups).
+  double lr() const;
+  // Sets every group's learning rate.
   void set_lr(double lr);
+  size_t num_groups() const { return groups_.size(); }
+  const Group& group(size_t g) const;
+  void set_group_lr(size_t g, double lr);
   const std::vector<Tensor>& params() const { return params_; }
 
  protected:
@@ -45,7 +74,7 @@ class Optimizer {
   Tensor grad_of(size_t i) const;
 
   std::vector<Tensor> params_;
-  double lr_;
+  std::vector<Group> groups_;
   const char* who_;  // "SGD", "Adam", ... for error messages
 };
 

@@ -1,10 +1,12 @@
 #pragma once
 // Learning-rate schedules as closed forms lr(base_lr, epoch), and LrScheduler,
 // which applies one to an optimiser: like torch's schedulers it sets lr(base, 0)
-// when built and lr(base, epoch + 1) at each step() (call it once per epoch).
+// when built and lr(base, epoch + 1) at each step() (call it once per epoch),
+// for every parameter group from that group's own base learning rate.
 // Schedules compose (linear_warmup wraps another), and a resumed run restores its
 // position with set_epoch().
 #include <functional>
+#include <vector>
 
 #include "geograd/optim/optimizer.h"
 
@@ -29,18 +31,19 @@ Schedule linear_warmup(Schedule inner, int64_t warmup_epochs, double start_facto
 
 class LrScheduler {
  public:
-  // base_lr is the optimiser's learning rate at construction.
+  // Each group's base learning rate is its learning rate at construction.
   LrScheduler(Optimizer& optimizer, Schedule schedule);
   void step();  // next epoch
   void set_epoch(int64_t epoch);
   int64_t epoch() const { return epoch_; }
   double lr() const { return optimizer_.lr(); }
-  double base_lr() const { return base_lr_; }
+  double base_lr() const { return base_lrs_.empty() ? 0.0 : base_lrs_[0]; }  // group 0's
+  const std::vector<double>& base_lrs() const { return base_lrs_; }
 
  private:
   Optimizer& optimizer_;
   Schedule schedule_;
-  double base_lr_;
+  std::vector<double> base_lrs_;
   int64_t epoch_ = 0;
 };
 

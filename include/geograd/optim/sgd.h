@@ -4,6 +4,7 @@
 //   momentum != 0:  b = d on the first step, else b = momentum * b + (1 - dampening) * d
 //                   d = nesterov ? d + momentum * b : b
 //   p -= lr * d
+// lr and weight_decay are per parameter group (the options give the defaults).
 #include "geograd/optim/optimizer.h"
 
 namespace geograd::optim {
@@ -18,7 +19,8 @@ struct SGDOptions {
 
 class SGD : public Optimizer {
  public:
-  SGD(std::vector<Tensor> params, const SGDOptions& options);
+  SGD(std::vector<Tensor> params, const SGDOptions& options) : SGD(one_group(std::move(params)), options) {}
+  SGD(std::vector<ParamGroup> groups, const SGDOptions& options);
   void step() override;
   std::map<std::string, Tensor> state() const override;
   void load_state(const std::map<std::string, Tensor>& state) override;

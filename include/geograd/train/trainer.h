@@ -7,7 +7,9 @@
 //   MODEL.metrics.jsonl        one JSON object per epoch
 //   MODEL.curves.svg           loss and accuracy curves
 // A task supplies the model-specific parts (batching, loss, metrics, checkpoint
-// metadata) through the Task interface.
+// metadata) through the Task interface. A resumed run (the scheduler past epoch 0)
+// first reads the earlier epochs back from MODEL.metrics.jsonl, so the best
+// checkpoint, the metrics and the curves continue the run it resumes.
 #include <cstdint>
 #include <map>
 #include <string>

@@ -1,0 +1,38 @@
+#pragma once
+// Point-cloud files into tensors.
+//   PLY:     ascii / binary (the mesh reader's PLY parser): vertex x y z and, when
+//            present, nx ny nz; other properties skipped. A PLY with faces is a mesh.
+//   XYZ/TXT/PTS: one point per line, "x y z" or "x y z nx ny nz", separated by
+//            whitespace and/or commas (ModelNet40 normal_resampled rows are
+//            "x,y,z,nx,ny,nz"); blank lines and '#' comments skipped; every row
+//            needs the column count of the first.
+//   OBJ/OFF/STL (and PLY with faces): read as a mesh (polygons fan-triangulated);
+//            the caller decides how to sample it (points/surface_sample.h).
+// Every problem is an IoError naming the file and, for text, the line.
+#include <cstdint>
+#include <string>
+
+#include "geograd/io/mesh_io.h"
+#include "geograd/tensor/tensor.h"
+
+namespace geograd::io {
+
+struct PointCloud {
+  std::string source;
+  Tensor xyz;         // (N, 3) float32; for a mesh file: its vertices
+  Tensor normals;     // (N, 3) float32, or undefined when the file has none
+  TriangleSoup mesh;  // a mesh file's triangles; empty for a point cloud
+  bool is_mesh() const { return !mesh.faces.empty(); }
+};
+
+// True for .ply .xyz .txt .pts and the mesh extensions (.obj .off .stl), any case.
+bool is_point_cloud_file(const std::string& path);
+
+PointCloud read_point_cloud(const std::string& path);
+
+// The input check of the point-model data loaders, on (N, 3) float32
+// coordinates: at least min_points points, all finite, and not all in one place
+// ("all 1024 points of chair_0001.txt coincide"). Throws IoError naming source.
+void validate_point_cloud(const Tensor& xyz, int64_t min_points, const std::string& source);
+
+}  // namespace geograd::io

@@ -1,0 +1,18 @@
+#pragma once
+// PointModelConfig as JSON text (what a checkpoint's "config" metadata holds).
+#include <string>
+
+#include "geograd/models/points/config.h"
+
+namespace geograd::models::points {
+
+std::string to_json(const PointModelConfig& config);
+// Throws geograd::Error naming the missing or bad field.
+PointModelConfig config_from_json(const std::string& json);
+
+// The model family of an architecture name: "dgcnn", "pointnet" or "pointnet2";
+// throws geograd::Error for a name no family has.
+std::string architecture_family(const std::string& architecture);
+bool is_point_architecture(const std::string& architecture);
+
+}  // namespace geograd::models::points

@@ -1,0 +1,90 @@
+#pragma once
+// Point-cloud datasets in memory. Every file becomes one cloud of num_points
+// points, once (cached for the whole run), normalised to the unit sphere
+// (centroid at the origin, farthest point at distance 1: PointNet++'s pc_normalize,
+// whose radii assume it; points::normalize_unit_sphere):
+//   meshes (.obj .off .stl, .ply with faces): sampled on the surface, area-weighted,
+//       with a seed fixed per file (hash of the run seed and the file name), so
+//       every run with that seed sees the same points;
+//   point clouds (.ply without faces, .xyz, .txt, .pts): the first num_points
+//       points, as DGCNN and PointNet++ read theirs; fewer is an error.
+// Layouts (classes and files sorted by name, like mesh/dataset.h):
+//   classification  <root>/<class>/{train,test}/<file> (MeshCNN's layout), or
+//                   <root>/<class>/<file> without split folders (e.g. the
+//                   ModelNet40 subset): then, per class in sorted order, every
+//                   fifth file (positions 4, 9, ...) is test, the rest train.
+//   segmentation    MeshCNN's: <root>/{train,test}/*.obj + <root>/seg/<name>.eseg.
+//                   Protocol for carrying edge labels to points: a face's label is
+//                   the majority of its three edges' .eseg labels (all three
+//                   different: the smallest), exactly MeshCNN's face metric
+//                   (models/meshcnn/evaluate.h face_truth) over the faces MeshCNN
+//                   keeps (mesh::remove_non_manifolds); a sampled point takes the
+//                   label of the face it was drawn on.
+// Bad input is an error naming the file: unreadable file, empty cloud, NaN or
+// infinite coordinates, all points identical, fewer points than num_points or k.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "geograd/mesh/dataset.h"
+#include "geograd/models/points/config.h"
+#include "geograd/models/points/network.h"
+#include "geograd/models/points/presets.h"
+
+namespace geograd::models::points {
+
+struct PointExample {
+  std::string name, path;
+  int32_t label = -1;                 // classification: class index
+  std::vector<float> xyz;             // N x 3, normalised
+  std::vector<float> normals;         // N x 3 (surface or file normals), empty when the file has none
+  std::vector<int32_t> point_labels;  // segmentation: N
+  std::vector<float> original_xyz;    // N x 3 before normalisation (only with CloudOptions::keep_original)
+};
+
+// What load_cloud needs to know.
+struct CloudOptions {
+  int num_points = 1024;
+  int k = 1;               // neighbours the model takes: num_points must be at least k
+  uint64_t seed = 0;       // run seed; the per-file seed is derived from it and the file name
+  bool need_normals = false;
+  bool keep_original = false;  // also keep the points in the file's coordinates
+};
+
+// The per-file sampling seed.
+uint64_t file_seed(uint64_t seed, const std::string& name);
+
+// One file (mesh or point cloud) as a normalised cloud; errors name `path`.
+PointExample load_cloud(const std::string& path, const CloudOptions& options);
+// A segmentation mesh and its .eseg file (labels minus offset, in [0, num_classes)).
+PointExample load_labelled_mesh(const std::string& mesh_path, const std::string& eseg_path, int32_t label_offset,
+                                int64_t num_classes, const CloudOptions& options);
+
+// Per-face labels from MeshCNN edge labels (the protocol above), for meshes as
+// the reader returns them: faces F x 3 in file order. Returns the kept faces'
+// labels and fills `kept_faces` (F' x 3).
+std::vector<int32_t> face_labels_from_edges(const std::string& source, const std::vector<double>& vertices,
+                                            const std::vector<int32_t>& faces, const std::vector<int32_t>& edge_labels,
+                                            std::vector<int32_t>& kept_faces);
+
+// The files of one split ("train" or "test") for the task ("cls" or "seg").
+mesh::MeshDataset list_point_split(const std::string& root, const std::string& split, const std::string& task);
+
+// Every sample of a listing, loaded once (in parallel; the first failing file's error is thrown).
+std::vector<PointExample> load_split(const mesh::MeshDataset& listing, const std::string& task,
+                                     const CloudOptions& options);
+
+// A batch: xyz (B, N, 3) and, with input_features = 3, the normals as features;
+// augmented copies when `augment` is given (rng drawn per example from
+// (seed, epoch, example index), so a batch does not depend on its neighbours).
+// targets: (B) class ids (cls) or (B, N) point labels (seg), int32; -1 for a
+// cloud without labels (inference).
+struct Batch {
+  PointBatch input;
+  Tensor targets;
+};
+Batch make_batch(const std::vector<const PointExample*>& examples, const PointModelConfig& config,
+                 const PointAugment* augment = nullptr, uint64_t seed = 0, int epoch = 0,
+                 const std::vector<int64_t>& example_ids = {});
+
+}  // namespace geograd::models::points

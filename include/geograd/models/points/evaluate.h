@@ -1,0 +1,48 @@
+#pragma once
+// Running a point network on clouds, and the metrics the references report:
+//   classification  overall accuracy (correct clouds / clouds) and mean-class
+//                   accuracy (per-class recall averaged over the classes present
+//                   in the truth: DGCNN's balanced_accuracy_score)
+//   segmentation    per-point accuracy over all points, and mean IoU over parts:
+//                   per cloud, the IoU of every part label (a part absent from
+//                   both prediction and truth scores 1, PointNet's protocol),
+//                   averaged over the parts, then over clouds. Our segmentation
+//                   sets hold one object category, so "parts" are all labels.
+#include <cstdint>
+#include <vector>
+
+#include "geograd/models/points/data.h"
+
+namespace geograd::models::points {
+
+// Softmax probabilities in eval mode without a graph, batch by batch:
+// classification (S, C); segmentation (S, N, C).
+Tensor predict(PointNetwork& net, const std::vector<const PointExample*>& examples, const PointModelConfig& config,
+               int batch_size);
+
+struct ClassificationMetrics {
+  double accuracy = 0, mean_class_accuracy = 0;
+};
+ClassificationMetrics classification_metrics(const std::vector<int32_t>& predicted, const std::vector<int32_t>& truth,
+                                             int num_classes);
+
+struct SegmentationMetrics {
+  double accuracy = 0, miou = 0;
+};
+// predicted, truth: clouds x points labels, row-major.
+SegmentationMetrics segmentation_metrics(const std::vector<int32_t>& predicted, const std::vector<int32_t>& truth,
+                                         int64_t clouds, int num_classes);
+
+struct PointEvalResult {
+  int64_t clouds = 0;
+  double accuracy = 0;
+  double mean_class_accuracy = 0;  // classification
+  double miou = 0;                 // segmentation
+};
+PointEvalResult evaluate(PointNetwork& net, const std::vector<PointExample>& examples, const PointModelConfig& config,
+                         int batch_size);
+
+// Argmax over the last dim of (..., C) probabilities.
+std::vector<int32_t> argmax_rows(const Tensor& probabilities);
+
+}  // namespace geograd::models::points

@@ -1,0 +1,33 @@
+#pragma once
+// Using a trained point model on files: meshes are sampled to the model's
+// num_points (seed: the checkpoint's, per file as in training), point clouds give
+// their first num_points points; both are normalised as in training.
+#include <string>
+#include <vector>
+
+#include "geograd/models/points/model_file.h"
+
+namespace geograd::models::points {
+
+struct CloudClassification {
+  std::string path;
+  int32_t label = 0;                 // argmax
+  std::vector<float> probabilities;  // one per class
+};
+std::vector<CloudClassification> classify_files(PointModel& model, const std::vector<std::string>& paths,
+                                                int batch_size = 16);
+
+struct CloudSegmentation {
+  std::string path;
+  std::vector<double> points;        // N x 3 in the file's coordinates
+  std::vector<int32_t> labels;       // N
+  std::vector<float> probabilities;  // N x num_classes
+};
+CloudSegmentation segment_file(PointModel& model, const std::string& path);
+
+// Files under each input: a file is taken as is; a directory contributes its
+// point-cloud and mesh files (io::is_point_cloud_file), recursively, sorted.
+// Throws IoError for a missing input or a directory without such files.
+std::vector<std::string> collect_point_files(const std::vector<std::string>& inputs);
+
+}  // namespace geograd::models::points

@@ -1,0 +1,58 @@
+#pragma once
+// Named point-model configurations, each with the training recipe of the
+// reference implementation it follows (research/architectures.md §1-2; the
+// `reference` field says which repository and script). Every recipe value the
+// CLI exposes (epochs, batch, lr, points, k, seed) can be overridden per run.
+#include <string>
+#include <vector>
+
+#include "geograd/models/points/config.h"
+
+namespace geograd::models::points {
+
+// Per-cloud augmentation of the training split, drawn fresh every epoch, in
+// this order (the order of the references' providers):
+//   rotate_up:  rotation about the up axis (y) by U[0, 2 pi)
+//   scale:      U[scale_lo, scale_hi], one factor per axis (per_axis) or one per cloud
+//   translate:  U[-translate, translate] per axis
+//   jitter:     per point and axis N(0, jitter_sigma^2) clipped to +-jitter_clip
+//   shuffle:    random point order
+// Normals are rotated with the points; scaling and jitter leave them alone.
+struct PointAugment {
+  bool rotate_up = false;
+  double scale_lo = 1, scale_hi = 1;
+  bool scale_per_axis = false;
+  double translate = 0;
+  double jitter_sigma = 0, jitter_clip = 0;
+  bool shuffle = false;
+};
+
+struct PointRecipe {
+  std::string optimizer = "adam";  // "sgd" (with momentum) or "adam"
+  double lr = 1e-3, momentum = 0, weight_decay = 0;
+  // "cosine": cosine annealing from lr to eta_min over the epochs;
+  // "step":   lr * gamma^floor(epoch / step_size), never below lr_floor.
+  std::string schedule = "step";
+  double eta_min = 0;
+  int step_size = 20;
+  double gamma = 0.7, lr_floor = 0;
+  int epochs = 250, batch_size = 32;
+  // DGCNN's smoothing: target (1 - eps) on the true class, eps / (C - 1) on each other.
+  double label_smoothing = 0;
+  PointAugment augment;
+};
+
+struct PointPreset {
+  std::string name;       // "dgcnn-cls", ...
+  std::string summary;    // one line for --help
+  std::string reference;  // which code and settings the recipe follows
+  PointModelConfig config;  // num_classes is filled from the data
+  PointRecipe recipe;
+};
+
+const std::vector<PointPreset>& point_presets();
+bool is_point_preset(const std::string& name);
+// Throws geograd::Error listing the known names.
+const PointPreset& find_point_preset(const std::string& name);
+
+}  // namespace geograd::models::points

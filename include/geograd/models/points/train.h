@@ -1,0 +1,42 @@
+#pragma once
+// Training a point model on a dataset folder (layouts in models/points/data.h):
+// the preset's network and recipe (epochs, batch, lr, points, k and seed
+// overridable), the recipe's optimiser and schedule, and the shared trainer
+// (progress, metrics.jsonl, curves, best/last checkpoints, resume, stop_after).
+//   cls loss: cross-entropy with the recipe's label smoothing + auxiliary_loss()
+//   seg loss: per-point cross-entropy + auxiliary_loss()
+// Test metrics per epoch: accuracy and mean_class_accuracy (cls), accuracy (per
+// point) and miou (seg); "accuracy" picks the best checkpoint.
+// A training batch of one cloud is skipped (BatchNorm needs two values per
+// channel; the references drop incomplete batches altogether).
+#include <optional>
+#include <string>
+
+#include "geograd/models/points/factory.h"
+#include "geograd/models/points/presets.h"
+#include "geograd/train/trainer.h"
+
+namespace geograd::models::points {
+
+struct PointTrainRequest {
+  std::string preset;
+  std::string data_dir;
+  std::string out_path;  // MODEL.safetensors; empty = write nothing
+  std::optional<int> epochs, batch_size, num_points, k;
+  std::optional<double> lr;
+  uint64_t seed = 0;
+  std::string resume_path;        // a MODEL.last.safetensors to continue from
+  std::optional<int> stop_after;  // end this run after that epoch of the schedule
+  bool quiet = false;
+};
+
+// The preset with the request's overrides applied (checked: positive values, k <= points).
+PointPreset resolve_preset(const PointTrainRequest& request);
+
+// DGCNN's smoothing (1 - eps on the true class, eps / (C - 1) on each other)
+// expressed as torch's label_smoothing (1 - e + e / C, e / C): e = eps C / (C - 1).
+double torch_label_smoothing(double dgcnn_eps, int num_classes);
+
+train::TrainSummary train_points(const PointTrainRequest& request, const NetworkBuilder& build = make_point_network);
+
+}  // namespace geograd::models::points

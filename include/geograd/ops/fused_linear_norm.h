@@ -1,0 +1,55 @@
+#pragma once
+// linear_norm_act: the per-point layer of PointNet / PointNet++ / DGCNN heads,
+//   y = act(BatchNorm(x W^T + b))       (W undefined: y = act(BatchNorm(x)))
+// as one op. Unfused, the chain Linear, Standardize, Mul, Add, ReLU keeps three
+// (rows, O) tensors per layer for backward and makes five passes over memory;
+// this op keeps one (the pre-norm z; the output mask is recomputed from it) and
+// computes the statistics in one pass next to the GEMM.
+//
+// Training: batch statistics (biased variance), running stats (when given)
+// updated in place as torch does (unbiased variance). The Linear bias cancels
+// under batch statistics, so it is added to the batch mean instead of every row.
+// Eval: running statistics folded into one per-channel scale and shift.
+// Sums are in double over fixed blocks of rows, combined in block order, so the
+// result does not depend on the thread count.
+#include "geograd/ops/record.h"
+
+namespace geograd {
+
+enum class FusedActivation { Identity, Relu, LeakyRelu };
+
+struct LinearNormOptions {
+  bool training = true;
+  double momentum = 0.1;  // weight of the new batch in the running stats
+  double eps = 1e-5;
+  FusedActivation activation = FusedActivation::Relu;
+  double negative_slope = 0.01;  // LeakyRelu
+};
+
+namespace ops {
+
+// x: (..., C) rows; weight: (O, C) or undefined (then O = C, no linear);
+// bias: (O) or undefined (needs weight); gamma, beta: (O) or undefined;
+// running_mean / running_var (O) members, or undefined -> (..., O).
+struct LinearNormAct {
+  static constexpr const char* name = "linear_norm_act";
+  LinearNormOptions o;
+  Tensor running_mean, running_var;  // updated in place in training
+  bool keep = true;                  // save for backward (false under no-grad)
+  // saved
+  Tensor x, w, gamma, beta, z;       // z = x W^T (without bias when training)
+  Tensor scale, shift;               // (O) double: xhat = z * scale + shift
+  bool has_bias = false;
+  Tensor forward(const Tensor& input, const Tensor& weight, const Tensor& bias, const Tensor& bn_weight,
+                 const Tensor& bn_bias);
+  std::vector<Tensor> backward(const Tensor& g, Needs n);
+};
+
+}  // namespace ops
+
+// See above. running_mean / running_var are both given or both undefined; in eval
+// they are required.
+Tensor linear_norm_act(const Tensor& x, const Tensor& weight, const Tensor& bias, const Tensor& bn_weight,
+                       const Tensor& bn_bias, Tensor running_mean, Tensor running_var, const LinearNormOptions& o);
+
+}  // namespace geograd

@@ -1,0 +1,91 @@
+// Point-cloud reading: format dispatch, PLY through the mesh reader's parser,
+// meshes through read_mesh, and the loaders' input check.
+#include "geograd/io/point_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include "mesh_io_detail.h"
+#include "point_io_detail.h"
+
+namespace geograd::io {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+bool is_text_cloud(const std::string& ext) { return ext == ".xyz" || ext == ".txt" || ext == ".pts"; }
+
+Tensor to_points(const std::vector<double>& v) {
+  Tensor t = Tensor::empty(Shape{static_cast<int64_t>(v.size() / 3), 3});
+  std::transform(v.begin(), v.end(), t.data<float>(), [](double x) { return static_cast<float>(x); });
+  return t;
+}
+
+PointCloud from_mesh(TriangleSoup soup) {
+  PointCloud c;
+  c.source = soup.source;
+  c.xyz = to_points(soup.vertices);
+  c.mesh = std::move(soup);
+  return c;
+}
+
+}  // namespace
+
+bool is_point_cloud_file(const std::string& path) {
+  return is_text_cloud(lower_extension(path)) || is_mesh_file(path);
+}
+
+PointCloud read_point_cloud(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".ply") {
+    std::vector<double> normals;
+    PolygonSoup soup = detail::parse_ply(detail::read_file_bytes(path), path, &normals);
+    soup.source = path;
+    if (soup.num_faces() > 0) return from_mesh(triangulate(std::move(soup), PolygonPolicy::FanTriangulate));
+    if (soup.num_vertices() == 0) detail::fail(path, "has no points (the vertex element is empty)");
+    PointCloud c;
+    c.source = path;
+    c.xyz = to_points(soup.vertices);
+    if (!normals.empty()) c.normals = to_points(normals);
+    return c;
+  }
+  if (is_text_cloud(ext)) {
+    const detail::TextCloud t = detail::parse_xyz(detail::read_file_bytes(path), path);
+    PointCloud c;
+    c.source = path;
+    c.xyz = to_points(t.xyz);
+    if (!t.normals.empty()) c.normals = to_points(t.normals);
+    return c;
+  }
+  if (is_mesh_file(path)) return from_mesh(read_mesh(path, {PolygonPolicy::FanTriangulate}));
+  detail::fail(path, "unknown point-cloud format '", ext, "' (expected .ply, .xyz, .txt, .pts, .obj, .off or .stl)");
+}
+
+void validate_point_cloud(const Tensor& xyz, int64_t min_points, const std::string& source) {
+  GEOGRAD_CHECK_AS(IoError, xyz.defined() && xyz.dim() == 2 && xyz.size(1) == 3 && xyz.dtype() == DType::F32, source,
+                   ": point coordinates must be (N, 3) float32, got ",
+                   xyz.defined() ? xyz.shape().str() + " " + dtype_name(xyz.dtype()) : "undefined");
+  const int64_t n = xyz.size(0);
+  GEOGRAD_CHECK_AS(IoError, n > 0, source, ": the point cloud is empty");
+  GEOGRAD_CHECK_AS(IoError, n >= min_points, source, ": ", n, " points, fewer than the ", min_points,
+                   " the model needs");
+  const float* p = xyz.data<float>();
+  bool all_same = true;
+  for (int64_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) {
+      GEOGRAD_CHECK_AS(IoError, std::isfinite(p[3 * i + d]), source, ": point ", i,
+                       " has a NaN or infinite coordinate");
+      all_same = all_same && p[3 * i + d] == p[d];
+    }
+  }
+  GEOGRAD_CHECK_AS(IoError, !all_same, source, ": all ", n, " points of ", source, " coincide");
+}
+
+}  // namespace geograd::io

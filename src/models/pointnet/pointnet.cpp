@@ -1,0 +1,92 @@
+#include "geograd/models/pointnet/pointnet.h"
+
+#include "geograd/models/pointnet/blocks.h"
+#include "geograd/ops/elementwise.h"
+#include "geograd/ops/linalg.h"
+#include "geograd/ops/reduce.h"
+#include "geograd/ops/shape.h"
+
+namespace geograd::models::pointnet {
+
+namespace {
+
+void check_config(const PointModelConfig& c, const char* who) {
+  GEOGRAD_CHECK(c.num_classes > 0, who, ": num_classes must be positive, got ", c.num_classes);
+  GEOGRAD_CHECK(c.input_features >= 0 && c.num_categories >= 0, who,
+                ": input_features and num_categories must not be negative");
+  GEOGRAD_CHECK(c.dropout >= 0 && c.dropout < 1, who, ": dropout must be in [0, 1), got ", c.dropout);
+}
+
+// xyz . T (when there is an input T-Net) with the extra features appended: (B, N, 3 + F).
+Tensor transformed_input(const std::shared_ptr<TNet>& tnet, const PointBatch& batch, Tensor& transform) {
+  transform = tnet ? tnet->forward(batch.xyz) : Tensor();
+  return append_features(tnet ? matmul(batch.xyz, transform) : batch.xyz, batch);
+}
+
+// x . T with T = tnet(x), and the weighted regulariser of T.
+Tensor feature_transformed(const std::shared_ptr<TNet>& tnet, const Tensor& x, double weight, Tensor& transform,
+                           Tensor& aux) {
+  transform = tnet->forward(x);
+  aux = orthogonality_loss(transform) * weight;
+  return matmul(x, transform);
+}
+
+}  // namespace
+
+PointNetClassifier::PointNetClassifier(const PointModelConfig& config, const PointNetOptions& options)
+    : config_(config) {
+  check_config(config, "PointNetClassifier");
+  if (options.input_transform) input_tnet_ = register_module("input_tnet", std::make_shared<TNet>(3, options.tnet));
+  mlp1_ = register_module("mlp1", shared_mlp({3 + config.input_features, 64, 64}));
+  if (config.feature_transform)
+    feature_tnet_ = register_module("feature_tnet", std::make_shared<TNet>(64, options.tnet));
+  mlp2_ = register_module("mlp2", shared_mlp({64, 64, 128, 1024}));
+  head_ = register_module("head", fc_head({1024, 512, 256, config.num_classes}, config.dropout));
+}
+
+Tensor PointNetClassifier::forward(const PointBatch& batch) {
+  check_batch(batch, config_, "PointNetClassifier");
+  Tensor h = run_mlp(*mlp1_, transformed_input(input_tnet_, batch, input_transform));  // (B, N, 64)
+  aux_ = feature_transform = Tensor();
+  if (feature_tnet_) h = feature_transformed(feature_tnet_, h, config_.regularizer_weight, feature_transform, aux_);
+  return run_mlp(*head_, max(run_mlp(*mlp2_, h), {1}));
+}
+
+PointNetSegmenter::PointNetSegmenter(const PointModelConfig& config, const PointNetOptions& options)
+    : config_(config) {
+  check_config(config, "PointNetSegmenter");
+  if (options.input_transform) input_tnet_ = register_module("input_tnet", std::make_shared<TNet>(3, options.tnet));
+  const std::vector<int64_t> widths{3 + config.input_features, 64, 128, 128, 512, 2048};
+  auto convs = register_module("convs", std::make_shared<nn::ModuleList>());
+  for (size_t i = 0; i + 1 < widths.size(); ++i) convs_.push_back(convs->push_back(shared_mlp({widths[i], widths[i + 1]})));
+  if (config.feature_transform)
+    feature_tnet_ = register_module("feature_tnet", std::make_shared<TNet>(128, options.tnet));
+  // Tiled global feature (+ category) and the five per-point outputs.
+  const int64_t concat_width = 2048 + config.num_categories + (64 + 128 + 128 + 512 + 2048);
+  head_ = register_module("head", shared_mlp({concat_width, 256, 256}, config.dropout));
+  tail_ = register_module("tail", shared_mlp({256, 128}));
+  out_ = register_module("out", std::make_shared<nn::Linear>(128, config.num_classes));
+}
+
+Tensor PointNetSegmenter::forward(const PointBatch& batch) {
+  check_batch(batch, config_, "PointNetSegmenter");
+  const int64_t N = batch.xyz.size(1);
+  std::vector<Tensor> skips;  // the per-point outputs of the five layers
+  Tensor h = transformed_input(input_tnet_, batch, input_transform);
+  aux_ = feature_transform = Tensor();
+  for (size_t i = 0; i < convs_.size(); ++i) {
+    h = run_mlp(*convs_[i], h);
+    skips.push_back(h);
+    // The TF reference concatenates the 128-channel output before its transform.
+    if (i == 2 && feature_tnet_)
+      h = feature_transformed(feature_tnet_, h, config_.regularizer_weight, feature_transform, aux_);
+  }
+  Tensor global = max(h, {1}, /*keepdim=*/true);  // (B, 1, 2048)
+  if (config_.num_categories > 0) global = concat({global, unsqueeze(batch.category, 1)}, -1);
+  // Tiling as a broadcast add onto zeros: (B, 1, C) -> (B, N, C).
+  const Tensor tiled = global + Tensor::zeros(Shape{1, N, 1}, global.dtype());
+  skips.insert(skips.begin(), tiled);
+  return out_->forward(run_mlp(*tail_, run_mlp(*head_, concat(skips, -1))));
+}
+
+}  // namespace geograd::models::pointnet

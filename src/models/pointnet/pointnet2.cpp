@@ -1,0 +1,86 @@
+#include "geograd/models/pointnet/pointnet2.h"
+
+#include "geograd/models/pointnet/blocks.h"
+#include "geograd/nn/linear.h"
+#include "geograd/ops/elementwise.h"
+#include "geograd/ops/shape.h"
+
+namespace geograd::models::pointnet {
+
+namespace {
+
+void check_config(const points::PointModelConfig& c, const char* who) {
+  GEOGRAD_CHECK(c.num_classes > 0, who, ": num_classes must be positive, got ", c.num_classes);
+  GEOGRAD_CHECK(c.input_features >= 0 && c.num_categories >= 0, who,
+                ": input_features and num_categories must not be negative");
+  GEOGRAD_CHECK(c.dropout >= 0 && c.dropout < 1, who, ": dropout must be in [0, 1), got ", c.dropout);
+}
+
+PointSet level0(const points::PointBatch& batch) { return {batch.xyz, batch.features}; }
+
+}  // namespace
+
+PointNet2Classifier::PointNet2Classifier(const points::PointModelConfig& config) : config_(config) {
+  check_config(config, "PointNet2Classifier");
+  const int np1 = scaled_npoint(512, config.num_points), np2 = scaled_npoint(128, config.num_points);
+  const int64_t F = config.input_features;
+  if (config.architecture == "pointnet2_ssg") {
+    sa1_ = register_module("sa1", std::make_shared<SetAbstraction>(np1, std::vector<GroupScale>{{0.2, 32, {64, 64, 128}}}, F));
+    sa2_ = register_module("sa2", std::make_shared<SetAbstraction>(
+                                      np2, std::vector<GroupScale>{{0.4, 64, {128, 128, 256}}}, sa1_->out_channels));
+  } else {
+    GEOGRAD_CHECK(config.architecture == "pointnet2_msg", "PointNet2Classifier: architecture must be pointnet2_ssg or ",
+                  "pointnet2_msg, got '", config.architecture, "'");
+    sa1_ = register_module("sa1", std::make_shared<SetAbstraction>(
+                                      np1,
+                                      std::vector<GroupScale>{{0.1, 16, {32, 32, 64}},
+                                                              {0.2, 32, {64, 64, 128}},
+                                                              {0.4, 128, {64, 96, 128}}},
+                                      F));
+    sa2_ = register_module("sa2", std::make_shared<SetAbstraction>(
+                                      np2,
+                                      std::vector<GroupScale>{{0.2, 32, {64, 64, 128}},
+                                                              {0.4, 64, {128, 128, 256}},
+                                                              {0.8, 128, {128, 128, 256}}},
+                                      sa1_->out_channels));
+  }
+  sa3_ = register_module("sa3", std::make_shared<SetAbstraction>(std::vector<int64_t>{256, 512, 1024}, sa2_->out_channels));
+  head_ = register_module("head", fc_head({1024, 512, 256, config.num_classes}, config.dropout));
+}
+
+Tensor PointNet2Classifier::forward(const points::PointBatch& batch) {
+  check_batch(batch, config_, "PointNet2Classifier");
+  const PointSet l3 = sa3_->forward(sa2_->forward(sa1_->forward(level0(batch))));
+  return run_mlp(*head_, squeeze(l3.features, 1));  // (B, 1, 1024) -> (B, 1024)
+}
+
+PointNet2Segmenter::PointNet2Segmenter(const points::PointModelConfig& config) : config_(config) {
+  check_config(config, "PointNet2Segmenter");
+  const int np1 = scaled_npoint(512, config.num_points), np2 = scaled_npoint(128, config.num_points);
+  const int64_t F = config.input_features;
+  sa1_ = register_module("sa1", std::make_shared<SetAbstraction>(np1, std::vector<GroupScale>{{0.2, 64, {64, 64, 128}}}, F));
+  sa2_ = register_module("sa2", std::make_shared<SetAbstraction>(np2, std::vector<GroupScale>{{0.4, 64, {128, 128, 256}}}, 128));
+  sa3_ = register_module("sa3", std::make_shared<SetAbstraction>(std::vector<int64_t>{256, 512, 1024}, 256));
+  fp3_ = register_module("fp3", std::make_shared<FeaturePropagation>(1024 + 256, std::vector<int64_t>{256, 256}));
+  fp2_ = register_module("fp2", std::make_shared<FeaturePropagation>(256 + 128, std::vector<int64_t>{256, 128}));
+  fp1_ = register_module("fp1", std::make_shared<FeaturePropagation>(128 + config.num_categories + 3 + F,
+                                                                     std::vector<int64_t>{128, 128, 128}));
+  head_ = register_module("head", shared_mlp({128, 128}, config.dropout));
+  out_ = register_module("out", std::make_shared<nn::Linear>(128, config.num_classes));
+}
+
+Tensor PointNet2Segmenter::forward(const points::PointBatch& batch) {
+  check_batch(batch, config_, "PointNet2Segmenter");
+  const PointSet l0 = level0(batch), l1 = sa1_->forward(l0), l2 = sa2_->forward(l1), l3 = sa3_->forward(l2);
+  Tensor f2 = fp3_->forward(l2.xyz, l2.features, l3.xyz, l3.features);
+  Tensor f1 = fp2_->forward(l1.xyz, l1.features, l2.xyz, f2);
+  // Level-0 skip: [one-hot category tiled to every point, xyz, features].
+  std::vector<Tensor> skip;
+  if (config_.num_categories > 0)
+    skip.push_back(unsqueeze(batch.category, 1) + Tensor::zeros(Shape{1, batch.xyz.size(1), 1}, batch.xyz.dtype()));
+  skip.push_back(append_features(batch.xyz, batch));
+  Tensor f0 = fp1_->forward(l0.xyz, concat(skip, -1), l1.xyz, f1);
+  return out_->forward(run_mlp(*head_, f0));
+}
+
+}  // namespace geograd::models::pointnet

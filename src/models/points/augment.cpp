@@ -1,0 +1,60 @@
+#include "geograd/models/points/augment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace geograd::models::points {
+
+namespace {
+// y-up rotation as PointNet's provider.rotate_point_cloud: p' = p R with
+// R = [[c, 0, s], [0, 1, 0], [-s, 0, c]].
+void rotate_y(float* p, int64_t n, double c, double s) {
+  for (int64_t i = 0; i < n; ++i) {
+    const double x = p[3 * i], z = p[3 * i + 2];
+    p[3 * i] = static_cast<float>(x * c - z * s);
+    p[3 * i + 2] = static_cast<float>(x * s + z * c);
+  }
+}
+
+template <class T>
+void permute_rows(T* data, int64_t width, const std::vector<int>& order) {
+  std::vector<T> copy(data, data + width * static_cast<int64_t>(order.size()));
+  for (size_t i = 0; i < order.size(); ++i)
+    std::copy_n(copy.data() + order[i] * width, width, data + static_cast<int64_t>(i) * width);
+}
+}  // namespace
+
+void augment_cloud(float* xyz, float* normals, int32_t* labels, int64_t n, const PointAugment& a, Rng& rng) {
+  if (a.rotate_up) {
+    const double angle = rng.uniform() * 6.283185307179586;
+    rotate_y(xyz, n, std::cos(angle), std::sin(angle));
+    if (normals) rotate_y(normals, n, std::cos(angle), std::sin(angle));
+  }
+  if (a.scale_lo != 1 || a.scale_hi != 1) {
+    double s[3];
+    s[0] = rng.uniform(a.scale_lo, a.scale_hi);
+    s[1] = a.scale_per_axis ? rng.uniform(a.scale_lo, a.scale_hi) : s[0];
+    s[2] = a.scale_per_axis ? rng.uniform(a.scale_lo, a.scale_hi) : s[0];
+    for (int64_t i = 0; i < 3 * n; ++i) xyz[i] = static_cast<float>(xyz[i] * s[i % 3]);
+  }
+  if (a.translate > 0) {
+    const double t[3] = {rng.uniform(-a.translate, a.translate), rng.uniform(-a.translate, a.translate),
+                         rng.uniform(-a.translate, a.translate)};
+    for (int64_t i = 0; i < 3 * n; ++i) xyz[i] = static_cast<float>(xyz[i] + t[i % 3]);
+  }
+  if (a.jitter_sigma > 0)
+    for (int64_t i = 0; i < 3 * n; ++i) {
+      double d = rng.normal(0.0, a.jitter_sigma);
+      if (a.jitter_clip > 0) d = std::clamp(d, -a.jitter_clip, a.jitter_clip);
+      xyz[i] = static_cast<float>(xyz[i] + d);
+    }
+  if (a.shuffle) {
+    const std::vector<int> order = rng.permutation(static_cast<int>(n));
+    permute_rows(xyz, 3, order);
+    if (normals) permute_rows(normals, 3, order);
+    if (labels) permute_rows(labels, 1, order);
+  }
+}
+
+}  // namespace geograd::models::points

@@ -1,0 +1,219 @@
+#include "geograd/models/points/data.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "geograd/core/error.h"
+#include "geograd/core/parallel.h"
+#include "geograd/core/random.h"
+#include "geograd/io/mesh_io.h"
+#include "geograd/io/point_io.h"
+#include "geograd/mesh/edge_table.h"
+#include "geograd/models/meshcnn/data.h"
+#include "geograd/models/meshcnn/evaluate.h"
+#include "geograd/models/points/augment.h"
+#include "geograd/points/normalize.h"
+#include "geograd/points/surface_sample.h"
+
+namespace geograd::models::points {
+
+namespace fs = std::filesystem;
+
+uint64_t file_seed(uint64_t seed, const std::string& name) {
+  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a of the name: independent of listing order
+  for (unsigned char c : name) h = (h ^ c) * 0x100000001b3ull;
+  return hash_draw(seed ^ 0x9013a5ull, h);
+}
+
+namespace {
+
+void check_sizes(const std::string& path, const CloudOptions& o) {
+  GEOGRAD_CHECK(o.num_points >= 1, path, ": num_points must be positive");
+  GEOGRAD_CHECK(o.num_points >= o.k, path, ": ", o.num_points, " points per cloud are fewer than k = ", o.k,
+                " neighbours");
+}
+
+// Samples a triangle mesh; face_of receives each point's face.
+PointExample sample_mesh(const std::string& path, const std::vector<double>& vertices,
+                         const std::vector<int32_t>& faces, const CloudOptions& o, std::vector<int32_t>& face_of) {
+  PointExample ex;
+  ex.path = path;
+  ex.name = fs::path(path).stem().string();
+  ::geograd::points::SurfaceSample s;
+  try {
+    s = ::geograd::points::sample_surface(vertices, faces, o.num_points, file_seed(o.seed, ex.name));
+  } catch (const Error& e) {
+    throw IoError(path + ": " + e.what());  // the sampler does not know the file
+  }
+  ex.xyz = std::move(s.points);
+  ex.normals = std::move(s.normals);
+  face_of = std::move(s.face);
+  if (o.keep_original) ex.original_xyz = ex.xyz;
+  ::geograd::points::normalize_unit_sphere(ex.xyz, path);
+  return ex;
+}
+
+}  // namespace
+
+PointExample load_cloud(const std::string& path, const CloudOptions& o) {
+  check_sizes(path, o);
+  const io::PointCloud cloud = io::read_point_cloud(path);
+  if (cloud.is_mesh()) {
+    std::vector<int32_t> face_of;
+    return sample_mesh(path, cloud.mesh.vertices, cloud.mesh.faces, o, face_of);
+  }
+  io::validate_point_cloud(cloud.xyz, o.num_points, path);
+  GEOGRAD_CHECK_AS(IoError, !o.need_normals || cloud.normals.defined(), path,
+                   ": the model takes normals but the file has none");
+  PointExample ex;
+  ex.path = path;
+  ex.name = fs::path(path).stem().string();
+  const float* p = cloud.xyz.data<float>();
+  ex.xyz.assign(p, p + 3 * static_cast<int64_t>(o.num_points));
+  if (cloud.normals.defined()) {
+    const float* q = cloud.normals.data<float>();
+    ex.normals.assign(q, q + 3 * static_cast<int64_t>(o.num_points));
+  }
+  if (o.keep_original) ex.original_xyz = ex.xyz;
+  ::geograd::points::normalize_unit_sphere(ex.xyz, path);
+  return ex;
+}
+
+std::vector<int32_t> face_labels_from_edges(const std::string& source, const std::vector<double>& vertices,
+                                            const std::vector<int32_t>& faces, const std::vector<int32_t>& edge_labels,
+                                            std::vector<int32_t>& kept_faces) {
+  kept_faces = mesh::remove_non_manifolds(vertices, faces).faces;
+  const mesh::EdgeMesh em = mesh::build_edge_mesh(source, vertices, kept_faces);
+  GEOGRAD_CHECK_AS(IoError, static_cast<int64_t>(edge_labels.size()) == em.num_edges(), source, ": ",
+                   edge_labels.size(), " edge labels for ", em.num_edges(), " edges");
+  return meshcnn::face_truth(edge_labels, meshcnn::face_edge_ids(em));
+}
+
+PointExample load_labelled_mesh(const std::string& mesh_path, const std::string& eseg_path, int32_t label_offset,
+                                int64_t num_classes, const CloudOptions& o) {
+  check_sizes(mesh_path, o);
+  const io::TriangleSoup soup = io::read_mesh(mesh_path);
+  const std::vector<int32_t> edge_labels = mesh::read_eseg(eseg_path, label_offset, num_classes);
+  std::vector<int32_t> kept;
+  std::vector<int32_t> face_label;
+  try {
+    face_label = face_labels_from_edges(mesh_path, soup.vertices, soup.faces, edge_labels, kept);
+  } catch (const IoError& e) {
+    throw IoError(std::string(e.what()) + " (labels from " + eseg_path + ")");
+  }
+  std::vector<int32_t> face_of;
+  PointExample ex = sample_mesh(mesh_path, soup.vertices, kept, o, face_of);
+  ex.point_labels.resize(face_of.size());
+  for (size_t i = 0; i < face_of.size(); ++i) ex.point_labels[i] = face_label[face_of[i]];
+  return ex;
+}
+
+namespace {
+
+std::vector<fs::path> sorted(const fs::path& dir, bool directories) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (directories ? e.is_directory() : (e.is_regular_file() && io::is_point_cloud_file(e.path().string()))) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+mesh::MeshDataset list_point_split(const std::string& root, const std::string& split, const std::string& task) {
+  GEOGRAD_CHECK(split == "train" || split == "test", "the split must be 'train' or 'test', got '", split, "'");
+  GEOGRAD_CHECK_AS(IoError, fs::is_directory(root), root, ": no such directory");
+  if (task == "seg") return mesh::list_segmentation(root, split);
+  GEOGRAD_CHECK(task == "cls", "unknown task '", task, "' (cls or seg)");
+  const std::vector<fs::path> class_dirs = sorted(root, true);
+  GEOGRAD_CHECK_AS(IoError, !class_dirs.empty(), root, ": no class folders (expected <root>/<class>/[", split,
+                   "/]<files>)");
+  bool has_splits = false;
+  for (const fs::path& c : class_dirs) has_splits |= fs::is_directory(c / "train") || fs::is_directory(c / "test");
+  mesh::MeshDataset d;
+  d.root = root;
+  d.split = split;
+  for (const fs::path& c : class_dirs) {
+    d.classes.push_back(c.filename().string());
+    std::vector<fs::path> files;
+    if (has_splits) {
+      if (fs::is_directory(c / split)) files = sorted(c / split, false);
+    } else {
+      const std::vector<fs::path> all = sorted(c, false);
+      for (size_t i = 0; i < all.size(); ++i)
+        if ((i % 5 == 4) == (split == "test")) files.push_back(all[i]);
+    }
+    for (const fs::path& f : files) {
+      mesh::MeshSample s;
+      s.mesh_path = f.string();
+      s.name = f.stem().string();
+      s.label = static_cast<int32_t>(d.classes.size() - 1);
+      d.samples.push_back(std::move(s));
+    }
+  }
+  return d;
+}
+
+std::vector<PointExample> load_split(const mesh::MeshDataset& listing, const std::string& task,
+                                     const CloudOptions& options) {
+  const int64_t n = static_cast<int64_t>(listing.samples.size());
+  std::vector<PointExample> out(n);
+  std::vector<std::string> errors(n);
+  parallel_for(n, 1, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) try {
+        const mesh::MeshSample& s = listing.samples[i];
+        out[i] = task == "seg" ? load_labelled_mesh(s.mesh_path, s.seg_path, listing.label_offset,
+                                                    listing.num_classes(), options)
+                               : load_cloud(s.mesh_path, options);
+        out[i].label = s.label;
+      } catch (const std::exception& ex) {
+        errors[i] = ex.what();
+      }
+  });
+  for (const std::string& err : errors) GEOGRAD_CHECK_AS(IoError, err.empty(), err);
+  return out;
+}
+
+Batch make_batch(const std::vector<const PointExample*>& examples, const PointModelConfig& config,
+                 const PointAugment* augment, uint64_t seed, int epoch, const std::vector<int64_t>& ids) {
+  const int64_t B = static_cast<int64_t>(examples.size()), N = config.num_points;
+  GEOGRAD_CHECK(B > 0, "make_batch: no examples");
+  const bool normals = config.input_features == 3;
+  GEOGRAD_CHECK(config.input_features == 0 || normals, "point models take 0 or 3 (normals) extra input features, not ",
+                config.input_features);
+  Batch batch;
+  batch.input.xyz = Tensor::empty({B, N, 3});
+  if (normals) batch.input.features = Tensor::empty({B, N, 3});
+  const bool seg = config.task == "seg";
+  batch.targets = seg ? Tensor::empty({B, N}, DType::I32) : Tensor::empty({B}, DType::I32);
+  for (const PointExample* ex : examples) {  // checked here: nothing may throw inside parallel_for
+    GEOGRAD_CHECK(static_cast<int64_t>(ex->xyz.size()) == 3 * N, ex->path, ": ", ex->xyz.size() / 3,
+                  " points, the model takes ", N);
+    GEOGRAD_CHECK(!normals || ex->normals.size() == ex->xyz.size(), ex->path,
+                  ": the model takes normals but the cloud has none");
+    GEOGRAD_CHECK(!seg || ex->point_labels.empty() || static_cast<int64_t>(ex->point_labels.size()) == N, ex->path,
+                  ": ", ex->point_labels.size(), " point labels for ", N, " points");
+  }
+  parallel_for(B, 1, [&](int64_t lo, int64_t hi) {
+    for (int64_t b = lo; b < hi; ++b) {
+      const PointExample& ex = *examples[b];
+      float* xyz = batch.input.xyz.data<float>() + b * N * 3;
+      float* nrm = normals ? batch.input.features.data<float>() + b * N * 3 : nullptr;
+      int32_t* lab = seg ? batch.targets.data<int32_t>() + b * N : nullptr;
+      std::copy(ex.xyz.begin(), ex.xyz.end(), xyz);
+      if (nrm) std::copy(ex.normals.begin(), ex.normals.end(), nrm);
+      if (lab && ex.point_labels.empty()) std::fill(lab, lab + N, -1);
+      if (lab) std::copy(ex.point_labels.begin(), ex.point_labels.end(), lab);
+      if (!seg) batch.targets.data<int32_t>()[b] = ex.label;
+      if (augment) {
+        const uint64_t id = ids.empty() ? static_cast<uint64_t>(b) : static_cast<uint64_t>(ids[b]);
+        Rng rng(hash_draw(seed ^ 0xa06ull, (static_cast<uint64_t>(epoch) << 32) ^ id));
+        augment_cloud(xyz, nrm, lab, N, *augment, rng);
+      }
+    }
+  });
+  return batch;
+}
+
+}  // namespace geograd::models::points

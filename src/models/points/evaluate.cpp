@@ -1,0 +1,118 @@
+#include "geograd/models/points/evaluate.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "geograd/autograd/grad_mode.h"
+#include "geograd/core/error.h"
+#include "geograd/ops/ops.h"
+
+namespace geograd::models::points {
+
+Tensor predict(PointNetwork& net, const std::vector<const PointExample*>& examples, const PointModelConfig& c,
+               int batch_size) {
+  GEOGRAD_CHECK(!examples.empty() && batch_size >= 1, "predict: no clouds or batch size < 1");
+  NoGradGuard no_grad;
+  net.eval();
+  const int64_t n = static_cast<int64_t>(examples.size());
+  const Shape shape = c.task == "seg" ? Shape{n, c.num_points, c.num_classes} : Shape{n, c.num_classes};
+  Tensor out = Tensor::empty(shape);
+  const int64_t per_cloud = shape.numel() / n;
+  for (int64_t b0 = 0; b0 < n; b0 += batch_size) {
+    const int64_t b1 = std::min(n, b0 + batch_size);
+    const Batch batch = make_batch({examples.begin() + b0, examples.begin() + b1}, c);
+    const Tensor probs = softmax(net.forward(batch.input), -1);
+    GEOGRAD_CHECK_SHAPE(probs.numel() == (b1 - b0) * per_cloud, "predict: the network returned ", probs.shape().str(),
+                        " for ", b1 - b0, " clouds, expected ", per_cloud, " values per cloud");
+    std::memcpy(out.data<float>() + b0 * per_cloud, probs.data<float>(), probs.nbytes());
+  }
+  return out;
+}
+
+std::vector<int32_t> argmax_rows(const Tensor& probs) {
+  const int64_t C = probs.size(-1), rows = probs.numel() / C;
+  const float* p = probs.data<float>();
+  std::vector<int32_t> out(rows);
+  for (int64_t i = 0; i < rows; ++i)
+    out[i] = static_cast<int32_t>(std::max_element(p + i * C, p + (i + 1) * C) - (p + i * C));
+  return out;
+}
+
+ClassificationMetrics classification_metrics(const std::vector<int32_t>& predicted, const std::vector<int32_t>& truth,
+                                             int num_classes) {
+  GEOGRAD_CHECK(predicted.size() == truth.size() && !truth.empty(), "classification_metrics: ", predicted.size(),
+                " predictions for ", truth.size(), " labels");
+  std::vector<int64_t> seen(num_classes, 0), right(num_classes, 0);
+  int64_t correct = 0;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    GEOGRAD_CHECK(truth[i] >= 0 && truth[i] < num_classes, "classification_metrics: label ", truth[i],
+                  " outside the ", num_classes, " classes");
+    ++seen[truth[i]];
+    if (predicted[i] == truth[i]) ++right[truth[i]], ++correct;
+  }
+  ClassificationMetrics m;
+  m.accuracy = static_cast<double>(correct) / static_cast<double>(truth.size());
+  int present = 0;
+  for (int c = 0; c < num_classes; ++c)
+    if (seen[c] > 0) m.mean_class_accuracy += static_cast<double>(right[c]) / static_cast<double>(seen[c]), ++present;
+  m.mean_class_accuracy /= present;
+  return m;
+}
+
+SegmentationMetrics segmentation_metrics(const std::vector<int32_t>& predicted, const std::vector<int32_t>& truth,
+                                         int64_t clouds, int num_classes) {
+  GEOGRAD_CHECK(predicted.size() == truth.size() && clouds > 0 && truth.size() % clouds == 0,
+                "segmentation_metrics: ", predicted.size(), " predictions for ", truth.size(), " labels of ", clouds,
+                " clouds");
+  const int64_t n = static_cast<int64_t>(truth.size()) / clouds;
+  SegmentationMetrics m;
+  int64_t correct = 0;
+  std::vector<int64_t> inter(num_classes), uni(num_classes);
+  for (int64_t s = 0; s < clouds; ++s) {
+    std::fill(inter.begin(), inter.end(), 0);
+    std::fill(uni.begin(), uni.end(), 0);
+    for (int64_t i = s * n; i < (s + 1) * n; ++i) {
+      const int32_t p = predicted[i], t = truth[i];
+      GEOGRAD_CHECK(t >= 0 && t < num_classes && p >= 0 && p < num_classes, "segmentation_metrics: label outside the ",
+                    num_classes, " parts");
+      if (p == t) {
+        ++correct, ++inter[t], ++uni[t];
+      } else {
+        ++uni[t], ++uni[p];
+      }
+    }
+    double iou = 0;
+    for (int c = 0; c < num_classes; ++c)
+      iou += uni[c] == 0 ? 1.0 : static_cast<double>(inter[c]) / static_cast<double>(uni[c]);
+    m.miou += iou / num_classes;
+  }
+  m.accuracy = static_cast<double>(correct) / static_cast<double>(truth.size());
+  m.miou /= static_cast<double>(clouds);
+  return m;
+}
+
+PointEvalResult evaluate(PointNetwork& net, const std::vector<PointExample>& examples, const PointModelConfig& c,
+                         int batch_size) {
+  std::vector<const PointExample*> ptrs;
+  for (const PointExample& ex : examples) ptrs.push_back(&ex);
+  const std::vector<int32_t> predicted = argmax_rows(predict(net, ptrs, c, batch_size));
+  std::vector<int32_t> truth;
+  for (const PointExample& ex : examples) {
+    if (c.task == "seg")
+      truth.insert(truth.end(), ex.point_labels.begin(), ex.point_labels.end());
+    else
+      truth.push_back(ex.label);
+  }
+  PointEvalResult r;
+  r.clouds = static_cast<int64_t>(examples.size());
+  if (c.task == "seg") {
+    const SegmentationMetrics m = segmentation_metrics(predicted, truth, r.clouds, c.num_classes);
+    r.accuracy = m.accuracy, r.miou = m.miou;
+  } else {
+    const ClassificationMetrics m = classification_metrics(predicted, truth, c.num_classes);
+    r.accuracy = m.accuracy, r.mean_class_accuracy = m.mean_class_accuracy;
+  }
+  return r;
+}
+
+}  // namespace geograd::models::points

@@ -1,0 +1,91 @@
+#include "geograd/models/points/inference.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "geograd/core/error.h"
+#include "geograd/core/parallel.h"
+#include "geograd/io/point_io.h"
+#include "geograd/models/points/data.h"
+#include "geograd/models/points/evaluate.h"
+
+namespace geograd::models::points {
+
+namespace fs = std::filesystem;
+
+namespace {
+CloudOptions options_of(const PointModel& model) {
+  CloudOptions o;
+  o.num_points = model.config.num_points;
+  o.k = model.config.k;
+  o.seed = model.info.seed;
+  o.need_normals = model.config.input_features == 3;
+  return o;
+}
+}  // namespace
+
+std::vector<CloudClassification> classify_files(PointModel& model, const std::vector<std::string>& paths,
+                                                int batch_size) {
+  const PointModelConfig& c = model.config;
+  GEOGRAD_CHECK(c.task == "cls", "this model segments point clouds; use `geograd segment`");
+  const int64_t n = static_cast<int64_t>(paths.size());
+  std::vector<PointExample> clouds(n);
+  std::vector<std::string> errors(n);
+  const CloudOptions o = options_of(model);
+  parallel_for(n, 1, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) try {
+        clouds[i] = load_cloud(paths[i], o);
+      } catch (const std::exception& ex) {
+        errors[i] = ex.what();
+      }
+  });
+  for (const std::string& err : errors) GEOGRAD_CHECK_AS(IoError, err.empty(), err);
+  std::vector<const PointExample*> ptrs;
+  for (const PointExample& ex : clouds) ptrs.push_back(&ex);
+  const Tensor probs = predict(*model.net, ptrs, c, batch_size);
+  std::vector<CloudClassification> out(n);
+  for (int64_t i = 0; i < n; ++i) {
+    const float* p = probs.data<float>() + i * c.num_classes;
+    out[i].path = paths[i];
+    out[i].probabilities.assign(p, p + c.num_classes);
+    out[i].label = static_cast<int32_t>(std::max_element(p, p + c.num_classes) - p);
+  }
+  return out;
+}
+
+CloudSegmentation segment_file(PointModel& model, const std::string& path) {
+  const PointModelConfig& c = model.config;
+  GEOGRAD_CHECK(c.task == "seg", "this model classifies point clouds; use `geograd classify`");
+  CloudOptions o = options_of(model);
+  o.keep_original = true;
+  const PointExample ex = load_cloud(path, o);
+  const Tensor probs = predict(*model.net, {&ex}, c, 1);
+  CloudSegmentation s;
+  s.path = path;
+  s.probabilities = probs.to_vector<float>();
+  s.labels = argmax_rows(probs);
+  s.points.assign(ex.original_xyz.begin(), ex.original_xyz.end());
+  return s;
+}
+
+std::vector<std::string> collect_point_files(const std::vector<std::string>& inputs) {
+  std::vector<std::string> out;
+  for (const std::string& in : inputs) {
+    GEOGRAD_CHECK_AS(IoError, fs::exists(in), in, ": no such file or directory");
+    if (!fs::is_directory(in)) {
+      out.push_back(in);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const auto& entry : fs::recursive_directory_iterator(in))
+      if (entry.is_regular_file() && io::is_point_cloud_file(entry.path().string()))
+        found.push_back(entry.path().string());
+    GEOGRAD_CHECK_AS(IoError, !found.empty(), in,
+                     ": no point-cloud or mesh files (.ply .xyz .txt .pts .obj .off .stl) in this directory");
+    std::sort(found.begin(), found.end());
+    out.insert(out.end(), found.begin(), found.end());
+  }
+  return out;
+}
+
+}  // namespace geograd::models::points

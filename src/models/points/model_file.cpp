@@ -1,0 +1,48 @@
+#include "geograd/models/points/model_file.h"
+
+#include "geograd/core/error.h"
+#include "geograd/models/points/config_json.h"
+
+namespace geograd::models::points {
+
+void save_point_model(const std::string& path, const PointModel& model, const std::map<std::string, std::string>& extra,
+                      const std::map<std::string, Tensor>& optimizer_state) {
+  io::CheckpointInfo info = model.info;
+  info.architecture = model.config.architecture;
+  info.config_json = to_json(model.config);
+  info.class_names = model.class_names;
+  info.extra["preset"] = model.preset;
+  info.extra["num_points"] = std::to_string(model.config.num_points);
+  info.extra["task"] = model.config.task;
+  for (const auto& [k, v] : extra) info.extra[k] = v;
+  io::save_checkpoint(path, *model.net, info, optimizer_state);
+}
+
+bool is_point_checkpoint(const std::string& path) {
+  return is_point_architecture(io::read_checkpoint_info(path).architecture);
+}
+
+PointModel load_point_model(const std::string& path, std::map<std::string, Tensor>* optimizer_state,
+                            const NetworkBuilder& build) {
+  const io::CheckpointInfo info = io::read_checkpoint_info(path);
+  GEOGRAD_CHECK_AS(IoError, is_point_architecture(info.architecture), path,
+                   ": not a point-model checkpoint (architecture '", info.architecture, "')");
+  PointModel m;
+  try {
+    m.config = config_from_json(info.config_json);
+  } catch (const Error& e) {
+    throw IoError(path + ": " + e.what());
+  }
+  GEOGRAD_CHECK_AS(IoError, m.config.architecture == info.architecture, path, ": the architecture '",
+                   info.architecture, "' and the config's '", m.config.architecture, "' differ");
+  GEOGRAD_CHECK_AS(IoError, static_cast<int>(info.class_names.size()) == m.config.num_classes, path, ": ",
+                   info.class_names.size(), " class names for ", m.config.num_classes, " classes");
+  m.net = build(m.config);
+  m.info = io::load_checkpoint(path, *m.net, optimizer_state);
+  m.class_names = info.class_names;
+  const auto preset = info.extra.find("preset");
+  if (preset != info.extra.end()) m.preset = preset->second;
+  return m;
+}
+
+}  // namespace geograd::models::points

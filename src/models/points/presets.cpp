@@ -1,0 +1,139 @@
+#include "geograd/models/points/presets.h"
+
+#include "geograd/core/error.h"
+
+namespace geograd::models::points {
+
+namespace {
+
+// DGCNN calls scheduler.step() at the start of each epoch, so its epoch e trains
+// at lr(e) where ours (torch's current idiom) trains at lr(e - 1): one epoch of shift.
+PointPreset dgcnn(const std::string& task) {
+  PointPreset p;
+  p.name = "dgcnn-" + task;
+  p.summary = "DGCNN (EdgeConv, k = 20) " + std::string(task == "cls" ? "classifier" : "part segmenter");
+  p.reference = "WangYueFt/dgcnn pytorch/main.py: SGD lr 0.1 (lr x 100), momentum 0.9, wd 1e-4, cosine to 1e-3 over "
+                "250 epochs, batch 32, label smoothing 0.2 (cls), per-axis scale U[2/3, 3/2] + translate "
+                "U[-0.2, 0.2] + shuffle";
+  p.config.architecture = "dgcnn";
+  p.config.task = task;
+  p.config.num_points = task == "cls" ? 1024 : 2048;
+  p.config.k = 20;
+  p.config.emb_dims = 1024;
+  p.config.dropout = 0.5;
+  PointRecipe& r = p.recipe;
+  r.optimizer = "sgd";
+  r.lr = 0.1;
+  r.momentum = 0.9;
+  r.weight_decay = 1e-4;
+  r.schedule = "cosine";
+  r.eta_min = 1e-3;
+  r.epochs = 250;
+  r.batch_size = 32;
+  r.label_smoothing = task == "cls" ? 0.2 : 0.0;
+  r.augment.scale_lo = 2.0 / 3.0;
+  r.augment.scale_hi = 3.0 / 2.0;
+  r.augment.scale_per_axis = true;
+  r.augment.translate = 0.2;
+  r.augment.shuffle = true;
+  return p;
+}
+
+PointPreset pointnet(const std::string& task) {
+  PointPreset p;
+  p.name = "pointnet-" + task;
+  p.summary = "PointNet (input and 64x64 feature T-Nets) " + std::string(task == "cls" ? "classifier" : "segmenter");
+  p.reference = task == "cls"
+                    ? "charlesq34/pointnet train.py: Adam 1e-3, batch 32, 250 epochs, lr x 0.7 every 200k samples "
+                      "(about 20 ModelNet40 epochs, here every 20 epochs) floored at 1e-5, up-axis rotation + jitter "
+                      "N(0, 0.01^2) clipped 0.05"
+                    : "charlesq34/pointnet part_seg/train.py: Adam 1e-3, batch 32, 200 epochs, lr x 0.5 every 20 "
+                      "epochs floored at 1e-5, 2048 points; augmentation as the classifier's";
+  p.config.architecture = "pointnet";
+  p.config.task = task;
+  p.config.num_points = task == "cls" ? 1024 : 2048;
+  p.config.dropout = 0.3;  // keep_prob 0.7
+  p.config.feature_transform = true;
+  p.config.regularizer_weight = 0.001;
+  PointRecipe& r = p.recipe;
+  r.optimizer = "adam";
+  r.lr = 1e-3;
+  r.schedule = "step";
+  r.step_size = 20;
+  r.gamma = task == "cls" ? 0.7 : 0.5;
+  r.lr_floor = 1e-5;
+  r.epochs = task == "cls" ? 250 : 200;
+  r.batch_size = 32;
+  r.augment.rotate_up = true;
+  r.augment.jitter_sigma = 0.01;
+  r.augment.jitter_clip = 0.05;
+  return p;
+}
+
+PointPreset pointnet2(const std::string& architecture, const std::string& task) {
+  PointPreset p;
+  const bool msg = architecture == "pointnet2_msg";
+  p.name = task == "cls" ? std::string("pointnet2-") + (msg ? "msg" : "ssg") + "-cls" : "pointnet2-seg";
+  p.summary = std::string("PointNet++ ") + (msg ? "MSG" : "SSG") + (task == "cls" ? " classifier" : " part segmenter");
+  p.reference = task == "cls"
+                    ? "yanx27/Pointnet_Pointnet2_pytorch train_classification.py: Adam 1e-3, wd 1e-4, StepLR(20, "
+                      "0.7), 200 epochs, batch 24; augmentation scale U[0.8, 1.25] + shift U[-0.1, 0.1] (as "
+                      "charlesq34/pointnet2) + jitter N(0, 0.01^2) clipped 0.05"
+                    : "yanx27/Pointnet_Pointnet2_pytorch train_partseg.py: Adam 1e-3, wd 1e-4, lr x 0.5 every 20 "
+                      "epochs floored at 1e-5, 251 epochs, batch 16, 2048 points, scale U[0.8, 1.25] + shift "
+                      "U[-0.1, 0.1]";
+  p.config.architecture = architecture;
+  p.config.task = task;
+  p.config.num_points = task == "cls" ? 1024 : 2048;
+  p.config.dropout = msg ? 0.6 : 0.5;  // keep_prob 0.4 (MSG) / 0.5 (SSG)
+  PointRecipe& r = p.recipe;
+  r.optimizer = "adam";
+  r.lr = 1e-3;
+  r.weight_decay = 1e-4;
+  r.schedule = "step";
+  r.step_size = 20;
+  r.gamma = task == "cls" ? 0.7 : 0.5;
+  r.lr_floor = task == "cls" ? 0.0 : 1e-5;
+  r.epochs = task == "cls" ? 200 : 251;
+  r.batch_size = task == "cls" ? 24 : 16;
+  r.augment.scale_lo = 0.8;
+  r.augment.scale_hi = 1.25;
+  r.augment.translate = 0.1;
+  if (task == "cls") {
+    r.augment.jitter_sigma = 0.01;
+    r.augment.jitter_clip = 0.05;
+  }
+  return p;
+}
+
+}  // namespace
+
+const std::vector<PointPreset>& point_presets() {
+  static const std::vector<PointPreset> all = {
+      dgcnn("cls"),
+      dgcnn("seg"),
+      pointnet("cls"),
+      pointnet("seg"),
+      pointnet2("pointnet2_ssg", "cls"),
+      pointnet2("pointnet2_msg", "cls"),
+      pointnet2("pointnet2_ssg", "seg"),
+  };
+  return all;
+}
+
+bool is_point_preset(const std::string& name) {
+  for (const PointPreset& p : point_presets())
+    if (p.name == name) return true;
+  return false;
+}
+
+const PointPreset& find_point_preset(const std::string& name) {
+  std::string known;
+  for (const PointPreset& p : point_presets()) {
+    if (p.name == name) return p;
+    known += (known.empty() ? "" : ", ") + p.name;
+  }
+  throw Error("unknown point-model preset '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace geograd::models::points

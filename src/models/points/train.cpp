@@ -1,0 +1,169 @@
+#include "geograd/models/points/train.h"
+
+#include <algorithm>
+
+#include "geograd/core/error.h"
+#include "geograd/core/random.h"
+#include "geograd/models/points/config_json.h"
+#include "geograd/models/points/data.h"
+#include "geograd/models/points/evaluate.h"
+#include "geograd/models/points/model_file.h"
+#include "geograd/ops/ops.h"
+#include "geograd/optim/adam.h"
+#include "geograd/optim/sgd.h"
+
+namespace geograd::models::points {
+
+double torch_label_smoothing(double eps, int num_classes) {
+  GEOGRAD_CHECK(num_classes >= 2, "label smoothing needs at least 2 classes");
+  return eps * num_classes / (num_classes - 1.0);
+}
+
+PointPreset resolve_preset(const PointTrainRequest& req) {
+  PointPreset p = find_point_preset(req.preset);
+  auto positive = [](const std::optional<int>& v, const char* flag) {
+    GEOGRAD_CHECK(!v || *v >= 1, flag, " must be at least 1, got ", *v);
+    return bool(v);
+  };
+  if (positive(req.epochs, "--epochs")) p.recipe.epochs = *req.epochs;
+  if (positive(req.batch_size, "--batch")) p.recipe.batch_size = *req.batch_size;
+  if (positive(req.num_points, "--points")) p.config.num_points = *req.num_points;
+  if (positive(req.k, "--k")) p.config.k = *req.k;
+  if (req.lr) {
+    GEOGRAD_CHECK(*req.lr > 0, "--lr must be positive, got ", *req.lr);
+    p.recipe.lr = *req.lr;
+  }
+  GEOGRAD_CHECK(p.config.k <= p.config.num_points, "k = ", p.config.k, " neighbours need at least as many points, got ",
+                p.config.num_points, " (--points)");
+  return p;
+}
+
+namespace {
+
+class PointTask : public train::Task {
+ public:
+  PointTask(PointModel& model, const std::vector<PointExample>& train, const std::vector<PointExample>& test,
+            const PointRecipe& recipe, uint64_t seed)
+      : model_(model), train_(train), test_(test), recipe_(recipe), seed_(seed) {
+    ce_.label_smoothing =
+        recipe.label_smoothing > 0 ? torch_label_smoothing(recipe.label_smoothing, model.config.num_classes) : 0.0;
+  }
+
+  int64_t num_train() const override { return static_cast<int64_t>(train_.size()); }
+
+  train::StepResult train_batch(const std::vector<int64_t>& idx, int epoch) override {
+    if (idx.size() < 2) return {};
+    std::vector<const PointExample*> examples;
+    for (int64_t i : idx) examples.push_back(&train_[i]);
+    const Batch batch = make_batch(examples, model_.config, &recipe_.augment, seed_, epoch, idx);
+    model_.net->train();
+    const Tensor logits = model_.net->forward(batch.input);
+    Tensor loss = cross_entropy(logits, batch.targets, ce_);
+    const Tensor aux = model_.net->auxiliary_loss();
+    if (aux.defined()) loss = loss + aux;
+    loss.backward();
+    const std::vector<int32_t> predicted = argmax_rows(logits);
+    const int32_t* t = batch.targets.data<int32_t>();
+    train::StepResult r;
+    r.count = static_cast<int64_t>(predicted.size());
+    for (int64_t i = 0; i < r.count; ++i) r.correct += predicted[i] == t[i];
+    r.loss_sum = loss.item() * static_cast<double>(r.count);
+    return r;
+  }
+
+  std::map<std::string, double> evaluate() override {
+    if (test_.empty()) return {};
+    const PointEvalResult r = points::evaluate(*model_.net, test_, model_.config, recipe_.batch_size);
+    if (model_.config.task == "seg") return {{"accuracy", r.accuracy}, {"miou", r.miou}};
+    return {{"accuracy", r.accuracy}, {"mean_class_accuracy", r.mean_class_accuracy}};
+  }
+
+  void save(const std::string& path, const std::map<std::string, std::string>& extra,
+            const std::map<std::string, Tensor>& optimizer_state) override {
+    save_point_model(path, model_, extra, optimizer_state);
+  }
+
+ private:
+  PointModel& model_;
+  const std::vector<PointExample>& train_;
+  const std::vector<PointExample>& test_;
+  PointRecipe recipe_;
+  uint64_t seed_;
+  CrossEntropyOptions ce_;
+};
+
+std::unique_ptr<optim::Optimizer> make_optimizer(const PointRecipe& r, std::vector<Tensor> params) {
+  if (r.optimizer == "sgd") {
+    optim::SGDOptions o;
+    o.lr = r.lr, o.momentum = r.momentum, o.weight_decay = r.weight_decay;
+    return std::make_unique<optim::SGD>(std::move(params), o);
+  }
+  GEOGRAD_CHECK(r.optimizer == "adam", "unknown optimiser '", r.optimizer, "' (sgd or adam)");
+  optim::AdamOptions o;
+  o.lr = r.lr, o.weight_decay = r.weight_decay;
+  return std::make_unique<optim::Adam>(std::move(params), o);
+}
+
+optim::Schedule make_schedule(const PointRecipe& r) {
+  if (r.schedule == "cosine") return optim::cosine_annealing(r.epochs, r.eta_min);
+  GEOGRAD_CHECK(r.schedule == "step", "unknown schedule '", r.schedule, "' (cosine or step)");
+  const optim::Schedule step = optim::step_lr(r.step_size, r.gamma);
+  const double floor = r.lr_floor;
+  return [step, floor](double base, int64_t epoch) { return std::max(step(base, epoch), floor); };
+}
+
+}  // namespace
+
+train::TrainSummary train_points(const PointTrainRequest& req, const NetworkBuilder& build) {
+  const PointPreset preset = resolve_preset(req);
+  PointModel model;
+  model.config = preset.config;
+  model.preset = preset.name;
+  const mesh::MeshDataset train_list = list_point_split(req.data_dir, "train", model.config.task);
+  const mesh::MeshDataset test_list = list_point_split(req.data_dir, "test", model.config.task);
+  GEOGRAD_CHECK(!train_list.samples.empty(), req.data_dir, ": no training files found");
+  GEOGRAD_CHECK(train_list.classes == test_list.classes, req.data_dir, ": the train and test splits have other classes");
+  model.config.num_classes = static_cast<int>(train_list.num_classes());
+  GEOGRAD_CHECK(model.config.num_classes >= 2, req.data_dir, ": ", model.config.num_classes,
+                " class found, a model needs at least 2");
+  model.class_names = train_list.classes;
+
+  CloudOptions cloud;
+  cloud.num_points = model.config.num_points;
+  cloud.k = model.config.k;
+  cloud.seed = req.seed;
+  cloud.need_normals = model.config.input_features == 3;
+  const std::vector<PointExample> train_set = load_split(train_list, model.config.task, cloud);
+  const std::vector<PointExample> test_set = load_split(test_list, model.config.task, cloud);
+
+  manual_seed(req.seed);
+  model.net = build(model.config);
+  model.info.seed = req.seed;
+  std::unique_ptr<optim::Optimizer> optimizer = make_optimizer(preset.recipe, model.net->parameters());
+  optim::LrScheduler scheduler(*optimizer, make_schedule(preset.recipe));
+  if (!req.resume_path.empty()) {
+    std::map<std::string, Tensor> optimizer_state;
+    PointModel resumed = load_point_model(req.resume_path, &optimizer_state, build);
+    GEOGRAD_CHECK(to_json(resumed.config) == to_json(model.config) && resumed.class_names == model.class_names,
+                  req.resume_path, " was trained with another configuration or classes than this run");
+    GEOGRAD_CHECK(!optimizer_state.empty(), req.resume_path,
+                  " holds no optimiser state: resume from the MODEL.last.safetensors a run writes");
+    model.net->load_state(resumed.net->state());
+    optimizer->load_state(optimizer_state);
+    const auto epoch = resumed.info.extra.find("epoch");
+    GEOGRAD_CHECK(epoch != resumed.info.extra.end(), req.resume_path, " does not record its epoch");
+    scheduler.set_epoch(std::stoll(epoch->second));
+  }
+
+  PointTask task(model, train_set, test_set, preset.recipe, req.seed);
+  train::TrainerOptions opt;
+  opt.epochs = preset.recipe.epochs;
+  if (req.stop_after) opt.stop_after = *req.stop_after;
+  opt.batch_size = preset.recipe.batch_size;
+  opt.seed = req.seed;
+  opt.out_path = req.out_path;
+  opt.quiet = req.quiet;
+  return train::fit(task, *optimizer, scheduler, opt);
+}
+
+}  // namespace geograd::models::points

@@ -1,0 +1,265 @@
+#include "geograd/ops/fused_linear_norm.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geograd/core/parallel.h"
+#include "geograd/tensor/kernels.h"
+
+namespace geograd {
+namespace ops {
+
+namespace {
+
+constexpr int64_t kBlockRows = 256;  // rows per partial sum: fixes the summation order
+
+void check_vec(const Tensor& p, int64_t O, const Tensor& x, const char* what) {
+  GEOGRAD_CHECK_SHAPE(!p.defined() || (p.dim() == 1 && p.size(0) == O && p.dtype() == x.dtype()),
+                      "linear_norm_act: ", what, " ", p.defined() ? p.shape().str() : "", " must be (", O, ") ",
+                      dtype_name(x.dtype()), " for input ", x.shape().str());
+}
+
+// Per-channel sums over rows of two quantities f(r, c) -> (u, v), in double, in
+// fixed blocks of rows combined in order. Returns {sum u (O), sum v (O)}.
+template <class F>
+std::pair<std::vector<double>, std::vector<double>> column_sums(int64_t rows, int64_t O, const F& f) {
+  const int64_t blocks = (rows + kBlockRows - 1) / kBlockRows;
+  std::vector<double> part(static_cast<size_t>(blocks * 2 * O), 0.0);
+  parallel_for(blocks, 1, [&](int64_t b0, int64_t b1) {
+    for (int64_t b = b0; b < b1; ++b) {
+      double* su = part.data() + b * 2 * O;
+      double* sv = su + O;
+      for (int64_t r = b * kBlockRows; r < std::min(rows, (b + 1) * kBlockRows); ++r) f(r, su, sv);
+    }
+  });
+  std::vector<double> u(static_cast<size_t>(O), 0.0), v(static_cast<size_t>(O), 0.0);
+  for (int64_t b = 0; b < blocks; ++b)
+    for (int64_t c = 0; c < O; ++c) {
+      u[c] += part[b * 2 * O + c];
+      v[c] += part[b * 2 * O + O + c];
+    }
+  return {u, v};
+}
+
+template <class T>
+T slope_of(const LinearNormOptions& o) {
+  return o.activation == FusedActivation::Relu ? T(0) : o.activation == FusedActivation::LeakyRelu ? T(o.negative_slope) : T(1);
+}
+
+// y = z * a + c per channel (a = gamma * scale, c = gamma * shift + beta).
+template <class T>
+void fold(const Tensor& gamma, const Tensor& beta, const Tensor& scale, const Tensor& shift, std::vector<T>& a,
+          std::vector<T>& c) {
+  const int64_t O = scale.numel();
+  a.resize(O), c.resize(O);
+  const double *sc = scale.data<double>(), *sh = shift.data<double>();
+  for (int64_t j = 0; j < O; ++j) {
+    const double gm = gamma.defined() ? gamma.data<T>()[j] : 1.0, bt = beta.defined() ? beta.data<T>()[j] : 0.0;
+    a[j] = static_cast<T>(gm * sc[j]);
+    c[j] = static_cast<T>(gm * sh[j] + bt);
+  }
+}
+
+// The hot row loops, on raw pointers so they vectorise (a, c, k, m1, m2, sc, sh: (O)).
+// y = act(z * a + c); y may be z.
+template <class T>
+void apply_row(const T* z, const T* __restrict a, const T* __restrict c, T slope, T* y, int64_t O) {
+  for (int64_t j = 0; j < O; ++j) {
+    const T v = z[j] * a[j] + c[j];
+    y[j] = v > T(0) ? v : v * slope;
+  }
+}
+
+// s1 += gy, s2 += gy * xhat with gy = g * act'(z * a + c), xhat = z * sc + sh.
+template <class T>
+void grad_sums_row(const T* __restrict z, const T* __restrict g, const T* __restrict a, const T* __restrict c,
+                   const T* __restrict sc, const T* __restrict sh, T slope, double* __restrict s1,
+                   double* __restrict s2, int64_t O) {
+  for (int64_t j = 0; j < O; ++j) {
+    const T gy = z[j] * a[j] + c[j] > T(0) ? g[j] : g[j] * slope;
+    s1[j] += gy;
+    s2[j] += gy * (z[j] * sc[j] + sh[j]);
+  }
+}
+
+// dz = k * (gy - m1 - xhat * m2).
+template <class T>
+void dz_row(const T* __restrict z, const T* __restrict g, const T* __restrict a, const T* __restrict c,
+            const T* __restrict sc, const T* __restrict sh, const T* __restrict k, const T* __restrict m1,
+            const T* __restrict m2, T slope, T* __restrict dz, int64_t O) {
+  for (int64_t j = 0; j < O; ++j) {
+    const T gy = z[j] * a[j] + c[j] > T(0) ? g[j] : g[j] * slope;
+    dz[j] = k[j] * (gy - m1[j] - (z[j] * sc[j] + sh[j]) * m2[j]);
+  }
+}
+
+}  // namespace
+
+Tensor LinearNormAct::forward(const Tensor& input, const Tensor& weight, const Tensor& bias, const Tensor& bn_weight,
+                              const Tensor& bn_bias) {
+  GEOGRAD_CHECK_SHAPE(input.defined() && input.dim() >= 1, "linear_norm_act: input must have a channel dim");
+  GEOGRAD_CHECK_SHAPE(is_floating(input.dtype()), "linear_norm_act: input must be float32 or float64, got ",
+                      dtype_name(input.dtype()));
+  const int64_t C = input.size(-1), rows = input.numel() / std::max<int64_t>(C, 1);
+  if (weight.defined())
+    GEOGRAD_CHECK_SHAPE(weight.dim() == 2 && weight.size(1) == C && weight.dtype() == input.dtype(),
+                        "linear_norm_act: input ", input.shape().str(), " does not fit weight ", weight.shape().str(),
+                        " (expected (O, ", C, ") ", dtype_name(input.dtype()), ")");
+  GEOGRAD_CHECK_SHAPE(weight.defined() || !bias.defined(), "linear_norm_act: a bias needs a weight");
+  const int64_t O = weight.defined() ? weight.size(0) : C;
+  check_vec(bias, O, input, "bias");
+  check_vec(bn_weight, O, input, "norm weight");
+  check_vec(bn_bias, O, input, "norm bias");
+  check_vec(running_mean, O, input, "running_mean");
+  check_vec(running_var, O, input, "running_var");
+  GEOGRAD_CHECK_SHAPE(running_mean.defined() == running_var.defined(),
+                      "linear_norm_act: give both running_mean and running_var, or neither");
+  GEOGRAD_CHECK_SHAPE(o.training || running_mean.defined(), "linear_norm_act: eval mode needs running statistics");
+  GEOGRAD_CHECK_SHAPE(!o.training || rows > 1, "linear_norm_act: expected more than 1 row per channel when training, got ",
+                      input.shape().str());
+  has_bias = bias.defined();
+  Shape os = input.shape();
+  os[os.rank() - 1] = O;
+  scale = Tensor::empty(Shape{O}, DType::F64);
+  shift = Tensor::empty(Shape{O}, DType::F64);
+  Tensor out;
+  dispatch_floating(input.dtype(), name, [&](auto zero) {
+    using T = decltype(zero);
+    // z = x W^T (+ b in eval; in training b only moves the mean).
+    Tensor zz = input;
+    if (weight.defined()) {
+      zz = Tensor::empty(os, input.dtype());
+      T* pz = zz.data<T>();
+      T beta0 = T(0);
+      if (has_bias && !o.training) {
+        const T* pb = bias.data<T>();
+        parallel_for(rows, 1024, [&](int64_t r0, int64_t r1) {
+          for (int64_t r = r0; r < r1; ++r) std::copy(pb, pb + O, pz + r * O);
+        });
+        beta0 = T(1);
+      }
+      kernels::gemm<T>(false, true, rows, O, C, T(1), input.data<T>(), C, weight.data<T>(), C, beta0, pz, O);
+    }
+    const T* pz = zz.data<T>();
+    double *sc = scale.data<double>(), *sh = shift.data<double>();
+    if (o.training) {
+      auto sums = column_sums(rows, O, [&](int64_t r, double* s1, double* s2) {
+        const T* zr = pz + r * O;
+        for (int64_t c = 0; c < O; ++c) {
+          const double v = zr[c];
+          s1[c] += v;
+          s2[c] += v * v;
+        }
+      });
+      const double n = static_cast<double>(rows);
+      for (int64_t c = 0; c < O; ++c) {
+        const double mean = sums.first[c] / n, var = std::max(0.0, sums.second[c] / n - mean * mean);
+        sc[c] = 1.0 / std::sqrt(var + o.eps);
+        sh[c] = -mean * sc[c];
+        if (running_mean.defined()) {
+          const double shifted = mean + (has_bias ? static_cast<double>(bias.data<T>()[c]) : 0.0);
+          T& rm = running_mean.data<T>()[c];
+          T& rv = running_var.data<T>()[c];
+          rm = static_cast<T>((1 - o.momentum) * rm + o.momentum * shifted);
+          rv = static_cast<T>((1 - o.momentum) * rv + o.momentum * var * n / (n - 1));
+        }
+      }
+    } else {
+      for (int64_t c = 0; c < O; ++c) {
+        sc[c] = 1.0 / std::sqrt(static_cast<double>(running_var.data<T>()[c]) + o.eps);
+        sh[c] = -static_cast<double>(running_mean.data<T>()[c]) * sc[c];
+      }
+    }
+    std::vector<T> a, cc;
+    fold<T>(bn_weight, bn_bias, scale, shift, a, cc);
+    // Without a graph a fresh z is overwritten by the output.
+    out = (!keep && weight.defined()) ? zz : Tensor::empty(os, input.dtype());
+    T* po = out.data<T>();
+    const T slope = slope_of<T>(o);
+    parallel_for(rows, 256, [&](int64_t r0, int64_t r1) {
+      for (int64_t r = r0; r < r1; ++r) apply_row(pz + r * O, a.data(), cc.data(), slope, po + r * O, O);
+    });
+    if (keep) z = zz;
+  });
+  if (keep) x = input, w = weight, gamma = bn_weight, beta = bn_bias;
+  return out;
+}
+
+std::vector<Tensor> LinearNormAct::backward(const Tensor& g, Needs need) {
+  const int64_t O = z.size(-1), rows = z.numel() / O;
+  Tensor gx, gw, gb, ggamma, gbeta;
+  dispatch_floating(z.dtype(), name, [&](auto zero) {
+    using T = decltype(zero);
+    std::vector<T> a, cc;
+    fold<T>(gamma, beta, scale, shift, a, cc);
+    const T slope = slope_of<T>(o);
+    const T *pz = z.data<T>(), *pg = g.data<T>();
+    const double *sc = scale.data<double>(), *sh = shift.data<double>();
+    std::vector<T> scT(sc, sc + O), shT(sh, sh + O);
+    // S1 = sum gy, S2 = sum gy * xhat, with gy = g * act'(y).
+    auto sums = column_sums(rows, O, [&](int64_t r, double* s1, double* s2) {
+      grad_sums_row(pz + r * O, pg + r * O, a.data(), cc.data(), scT.data(), shT.data(), slope, s1, s2, O);
+    });
+    const std::vector<double>&S1 = sums.first, &S2 = sums.second;
+    if (gamma.defined() && need[3]) {
+      ggamma = Tensor::empty(Shape{O}, z.dtype());
+      for (int64_t c = 0; c < O; ++c) ggamma.data<T>()[c] = static_cast<T>(S2[c]);
+    }
+    if (beta.defined() && need[4]) {
+      gbeta = Tensor::empty(Shape{O}, z.dtype());
+      for (int64_t c = 0; c < O; ++c) gbeta.data<T>()[c] = static_cast<T>(S1[c]);
+    }
+    const bool want_dz = need[0] || (w.defined() && need[1]) || (has_bias && need[2]);
+    if (!want_dz) return;
+    // dz = gamma * scale * (gy - [S1 / n + xhat * S2 / n] when training).
+    const double n = static_cast<double>(rows);
+    std::vector<T> k(O), m1(O), m2(O);
+    for (int64_t c = 0; c < O; ++c) {
+      k[c] = static_cast<T>((gamma.defined() ? static_cast<double>(gamma.data<T>()[c]) : 1.0) * sc[c]);
+      m1[c] = o.training ? static_cast<T>(S1[c] / n) : T(0);
+      m2[c] = o.training ? static_cast<T>(S2[c] / n) : T(0);
+    }
+    Tensor dz = Tensor::empty(z.shape(), z.dtype());
+    T* pd = dz.data<T>();
+    parallel_for(rows, 256, [&](int64_t r0, int64_t r1) {
+      for (int64_t r = r0; r < r1; ++r)
+        dz_row(pz + r * O, pg + r * O, a.data(), cc.data(), scT.data(), shT.data(), k.data(), m1.data(), m2.data(),
+               slope, pd + r * O, O);
+    });
+    if (has_bias && need[2]) {
+      // Under batch statistics the bias cancels: its gradient is exactly zero.
+      gb = Tensor::zeros(Shape{O}, z.dtype());
+      if (!o.training)
+        for (int64_t c = 0; c < O; ++c) gb.data<T>()[c] = static_cast<T>(k[c] * S1[c]);
+    }
+    if (!w.defined()) {
+      if (need[0]) gx = dz.view_as_shape(x.shape());
+      return;
+    }
+    const int64_t C = w.size(1);
+    if (need[0]) {  // dX = dZ W
+      gx = Tensor::empty(x.shape(), x.dtype());
+      kernels::gemm<T>(false, false, rows, C, O, T(1), pd, O, w.data<T>(), C, T(0), gx.data<T>(), C);
+    }
+    if (need[1]) {  // dW = dZ^T X
+      gw = Tensor::empty(w.shape(), w.dtype());
+      kernels::gemm<T>(true, false, O, C, rows, T(1), pd, O, x.data<T>(), C, T(0), gw.data<T>(), C);
+    }
+  });
+  return {gx, gw, gb, ggamma, gbeta};
+}
+
+}  // namespace ops
+
+Tensor linear_norm_act(const Tensor& x, const Tensor& weight, const Tensor& bias, const Tensor& bn_weight,
+                       const Tensor& bn_bias, Tensor running_mean, Tensor running_var, const LinearNormOptions& o) {
+  ops::LinearNormAct op;
+  op.o = o;
+  op.running_mean = std::move(running_mean);
+  op.running_var = std::move(running_var);
+  auto tracked = [](const Tensor& t) { return t.defined() && t.requires_grad(); };
+  op.keep = grad_enabled() && (tracked(x) || tracked(weight) || tracked(bias) || tracked(bn_weight) || tracked(bn_bias));
+  return record(std::move(op), x, weight, bias, bn_weight, bn_bias);
+}
+
+}  // namespace geograd

@@ -1,0 +1,107 @@
+// Golden tests of EdgeConv and the DGCNN classifier against the reference's
+// unfused PyTorch form (tests/golden/make_dgcnn_goldens.py: get_graph_feature +
+// Conv2d + BatchNorm2d + LeakyReLU + max, kNN rebuilt on the features of every
+// layer, one training-mode step). The torch state_dict is loaded as it is, through
+// dgcnn::from_torch_state (4-D conv weights, "convN.1.*" aliases), and geograd must
+// reproduce the output, the loss, every gradient and the running statistics: in
+// float64 within 1e-9 and in float32 within 1e-4 (max-norm relative). The
+// generator chose inputs without near-ties in kNN, max and LeakyReLU.
+#include <gtest/gtest.h>
+
+#include "geograd/models/dgcnn/networks.h"
+#include "geograd/models/points/train.h"
+#include "geograd/ops/elementwise.h"
+#include "geograd/ops/loss.h"
+#include "geograd/ops/reduce.h"
+#include "geograd/points/knn.h"
+#include "golden/golden_util.h"
+
+using namespace geograd;
+using namespace geograd::models;
+namespace mp = geograd::models::points;
+
+namespace {
+
+// One EdgeConv layer (5 -> 12, k = 8) under the reference's names conv1.0 / bn1.
+struct OneEdgeConv : dgcnn::DgcnnNetwork {
+  OneEdgeConv() { layer = conv_bn(1, 10, 12); }
+  Tensor forward(const mp::PointBatch& b) override {
+    return dgcnn::edge_conv(b.xyz, geograd::points::knn(b.xyz, 8), layer);
+  }
+  dgcnn::ConvBn layer;
+};
+
+std::unique_ptr<dgcnn::DgcnnClassifier> small_classifier() {
+  mp::PointModelConfig c;
+  c.architecture = "dgcnn";
+  c.num_classes = 5;
+  c.k = 8;
+  c.emb_dims = 64;
+  c.dropout = 0;
+  dgcnn::DgcnnClassifierWidths w;
+  w.edge = {16, 32};
+  w.head1 = 32;
+  w.head2 = 16;
+  return std::make_unique<dgcnn::DgcnnClassifier>(c, w);
+}
+
+// The file with its "state_after." buffers in geograd's form (aliases dropped).
+io::TensorFile without_aliases(const io::TensorFile& file, const nn::Module& model) {
+  io::TensorFile out = file;
+  for (auto it = out.tensors.begin(); it != out.tensors.end();)
+    it = it->first.rfind("state_after.", 0) == 0 ? out.tensors.erase(it) : std::next(it);
+  for (const auto& [name, t] : dgcnn::from_torch_state(golden::with_prefix(file, "state_after."), model))
+    out.tensors.emplace("state_after." + name, t);
+  return out;
+}
+
+void check_step(mp::PointNetwork& model, const std::string& file_name, DType dtype) {
+  const double rtol = dtype == DType::F32 ? 1e-4 : 1e-9;
+  const io::TensorFile file = golden::read_golden(file_name);
+  const auto& t = file.tensors;
+  model.load_state(dgcnn::from_torch_state(golden::with_prefix(file, "state."), model));  // strict
+  model.to(dtype);
+  model.train();
+  mp::PointBatch batch;
+  batch.xyz = t.at("input").to(dtype).set_requires_grad();
+  const Tensor out = model.forward(batch);
+  Tensor loss;
+  if (t.count("target")) {
+    CrossEntropyOptions o;
+    o.label_smoothing = mp::torch_label_smoothing(0.2, static_cast<int>(out.size(1)));
+    loss = cross_entropy(out, t.at("target"), o);
+  } else {
+    loss = sum(out * t.at("loss_weights").to(dtype));
+  }
+  loss.backward();
+  golden::expect_close(out, t.at("output"), rtol, "output");
+  golden::expect_close(loss, t.at("loss"), rtol, "loss");
+  golden::expect_close(batch.xyz.grad(), t.at("grad.input"), rtol, "grad.input");
+  golden::expect_model_matches(model, without_aliases(file, model), rtol, "grad.", "state_after.", {"input"});
+}
+
+class DgcnnGolden : public ::testing::TestWithParam<DType> {};
+
+}  // namespace
+
+TEST_P(DgcnnGolden, EdgeConvLayer) {
+  OneEdgeConv model;
+  check_step(model, "dgcnn_edgeconv.safetensors", GetParam());
+}
+
+TEST_P(DgcnnGolden, Classifier) {
+  auto model = small_classifier();
+  check_step(*model, "dgcnn_classifier.safetensors", GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(PyTorch, DgcnnGolden, ::testing::Values(DType::F32, DType::F64),
+                         [](const auto& info) { return std::string(dtype_name(info.param)); });
+
+TEST(DgcnnGoldenFile, AliasThatDiffersIsRefused) {
+  OneEdgeConv model;
+  auto state = golden::with_prefix(golden::read_golden("dgcnn_edgeconv.safetensors"), "state.");
+  Tensor changed = state.at("conv1.1.weight").clone();
+  changed.data<float>()[0] += 1;
+  state["conv1.1.weight"] = changed;
+  EXPECT_THROW(dgcnn::from_torch_state(state, model), Error);
+}

@@ -1,0 +1,191 @@
+// `geograd` with point models, run as a user would: train / classify / segment /
+// eval / sample on small data, the files they write, and exit codes for bad input.
+// Needs the geograd target built (GEOGRAD_BINARY_DIR/apps/geograd).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "geograd/io/safetensors.h"
+#include "geograd/models/points/data.h"
+#include "io/cli_fixture.h"
+#include "models/points_test_data.h"
+
+using namespace geograd;
+using geograd::testing::contains;
+using geograd::testing::Outcome;
+using geograd::testing::read_bytes;
+using geograd::testing::write_bytes;
+
+namespace {
+
+const std::string kShrec = std::string(GEOGRAD_REPO_DATA) + "/shrec_16_mini";
+const std::string kHuman = std::string(GEOGRAD_REPO_DATA) + "/human_seg_mini";
+
+class CliPoints : public geograd::testing::CliFixture {
+ protected:
+  Outcome geograd(const std::string& args) { return run(args, "--threads 1"); }
+  // A PointNet classifier trained for one epoch on the toy clouds.
+  std::string toy_model() {
+    geograd::testing::write_toy_dataset(dir.path() / "toy", 8, 4, 48);
+    const std::string model = dir.file("toy.safetensors");
+    const Outcome r = geograd("-q train --preset pointnet-cls --data '" + toy() + "' --out '" + model +
+                              "' --epochs 1 --batch 4 --points 32 --seed 3 --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["epochs"], 1);
+    EXPECT_TRUE(j.contains("final_mean_class_accuracy")) << r.out;
+    return model;
+  }
+  std::string toy() const { return (dir.path() / "toy").string(); }
+};
+
+}  // namespace
+
+TEST_F(CliPoints, TrainThenClassifyAndEvalAClassifier) {
+  const std::string model = toy_model();
+  EXPECT_TRUE(std::filesystem::exists(dir.file("toy.last.safetensors")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("toy.metrics.jsonl")));
+
+  const Outcome c = geograd("classify --model '" + model + "' '" + toy() + "/line/test' --json");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const nlohmann::json arr = nlohmann::json::parse(c.out);
+  ASSERT_EQ(arr.size(), 4u);
+  EXPECT_EQ(arr[0]["probabilities"].size(), 2u);
+  EXPECT_TRUE(arr[0]["class"] == "disc" || arr[0]["class"] == "line");
+  const Outcome text = geograd("classify --model '" + model + "' '" + toy() + "/disc/test/disc_0.xyz'");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_TRUE(contains(text.out, "disc_0.xyz: ")) << text.out;
+
+  const Outcome e = geograd("eval --model '" + model + "' --data '" + toy() + "' --json");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const nlohmann::json j = nlohmann::json::parse(e.out);
+  EXPECT_EQ(j["clouds"], 8);
+  EXPECT_EQ(j["task"], "classification");
+  EXPECT_GE(j["accuracy"].get<double>(), 0.0);
+  EXPECT_TRUE(j.contains("mean_class_accuracy"));
+  const Outcome et = geograd("eval --model '" + model + "' --data '" + toy() + "' --split train");
+  ASSERT_EQ(et.exit_code, 0) << et.err;
+  EXPECT_TRUE(contains(et.out, "16 clouds") && contains(et.out, "mean class accuracy")) << et.out;
+}
+
+TEST_F(CliPoints, StopAfterThenResumeFinishesTheSchedule) {
+  geograd::testing::write_toy_dataset(dir.path() / "toy", 4, 2, 32);
+  const std::string model = dir.file("r.safetensors");
+  const std::string common = "-q train --preset dgcnn-cls --data '" + toy() + "' --out '" + model +
+                             "' --epochs 2 --batch 4 --points 16 --k 4 --json";
+  const Outcome first = geograd(common + " --stop-after 1");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_EQ(nlohmann::json::parse(first.out)["epochs"], 1);
+  const Outcome rest = geograd(common + " --resume '" + dir.file("r.last.safetensors") + "'");
+  ASSERT_EQ(rest.exit_code, 0) << rest.err;
+  EXPECT_EQ(nlohmann::json::parse(rest.out)["epochs"], 2);
+  const Outcome again = geograd(common + " --resume '" + dir.file("r.last.safetensors") + "'");
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_TRUE(contains(again.err, "nothing to train")) << again.err;
+}
+
+TEST_F(CliPoints, TrainThenSegmentAndEvalASegmenter) {
+  const std::string model = dir.file("seg.safetensors");
+  const Outcome t = geograd("-q train --preset pointnet-seg --data '" + kHuman + "' --out '" + model +
+                            "' --epochs 1 --batch 6 --points 64");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_TRUE(contains(t.out, "trained pointnet-seg for 1 epochs")) << t.out;
+
+  const std::string ply = dir.file("human.ply");
+  const Outcome s = geograd("segment --model '" + model + "' '" + kHuman + "/test/shrec__1.obj' --out '" + ply +
+                            "' --json");
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const nlohmann::json j = nlohmann::json::parse(s.out);
+  EXPECT_EQ(j["legend"].size(), 8u);
+  EXPECT_EQ(j["point_labels"].size(), 64u);
+  int64_t total = 0;
+  for (const auto& entry : j["legend"]) total += entry["points"].get<int64_t>();
+  EXPECT_EQ(total, 64);
+  const std::string header = read_bytes(ply).substr(0, 300);
+  EXPECT_TRUE(contains(header, "element vertex 64\n") && contains(header, "property int label\n") &&
+              contains(header, "property uchar red\n"))
+      << header;
+
+  // A point-cloud input works too: the points of a sampled mesh, written as .xyz.
+  models::points::CloudOptions o;
+  o.num_points = 200;
+  geograd::testing::write_xyz(dir.file("cloud.xyz"), models::points::load_cloud(kHuman + "/test/shrec__10.obj", o).xyz);
+  const Outcome sc = geograd("segment --model '" + model + "' '" + dir.file("cloud.xyz") + "' --out '" +
+                             dir.file("cloud.ply") + "'");
+  ASSERT_EQ(sc.exit_code, 0) << sc.err;
+  EXPECT_TRUE(contains(sc.out, "64 points")) << sc.out;
+
+  const Outcome e = geograd("eval --model '" + model + "' --data '" + kHuman + "' --json");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const nlohmann::json ej = nlohmann::json::parse(e.out);
+  EXPECT_EQ(ej["clouds"], 4);
+  EXPECT_TRUE(ej.contains("miou"));
+  EXPECT_LE(ej["miou"].get<double>(), 1.0);
+}
+
+TEST_F(CliPoints, SampleWritesTheTrainingPointsForPeers) {
+  const std::string out = dir.file("shrec.safetensors");
+  const Outcome r = geograd("sample --data '" + kShrec + "' --points 128 --seed 3 --out '" + out + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["train"], 96);
+  EXPECT_EQ(j["test"], 24);
+  const io::TensorFile f = io::read_safetensors(out);
+  EXPECT_EQ(f.tensors.at("points").shape(), (Shape{120, 128, 3}));
+  EXPECT_EQ(f.tensors.at("normals").shape(), (Shape{120, 128, 3}));
+  EXPECT_EQ(f.tensors.at("labels").shape(), (Shape{120}));
+  int test = 0;
+  for (int32_t s : f.tensors.at("split").to_vector<int32_t>()) test += s;
+  EXPECT_EQ(test, 24);
+  EXPECT_EQ(nlohmann::json::parse(f.metadata.at("names")).size(), 120u);
+  EXPECT_EQ(nlohmann::json::parse(f.metadata.at("classes")).size(), 6u);
+  // Exactly the points training sees.
+  models::points::CloudOptions o;
+  o.num_points = 128;
+  o.seed = 3;
+  const auto first = models::points::list_point_split(kShrec, "train", "cls").samples.front();
+  const std::vector<float> expected = models::points::load_cloud(first.mesh_path, o).xyz;
+  const float* p = f.tensors.at("points").data<float>();
+  EXPECT_TRUE(std::equal(expected.begin(), expected.end(), p));
+  // Deterministic.
+  ASSERT_EQ(geograd("sample --data '" + kShrec + "' --points 128 --seed 3 --out '" + dir.file("again.safetensors") +
+                    "'")
+                .exit_code,
+            0);
+  EXPECT_EQ(read_bytes(out), read_bytes(dir.file("again.safetensors")));
+
+  const Outcome seg = geograd("sample --task seg --data '" + kHuman + "' --points 64 --out '" + dir.file("h.safetensors") +
+                              "'");
+  ASSERT_EQ(seg.exit_code, 0) << seg.err;
+  EXPECT_EQ(io::read_safetensors(dir.file("h.safetensors")).tensors.at("labels").shape(), (Shape{16, 64}));
+}
+
+TEST_F(CliPoints, BadInputGetsTheDocumentedExitCodes) {
+  const std::string model = toy_model();
+  auto fails = [&](const std::string& args, int code, const std::string& part) {
+    const Outcome r = geograd(args);
+    EXPECT_EQ(r.exit_code, code) << args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, part)) << args << ": '" << part << "' not in: " << r.err;
+    if (code == 1) {
+      EXPECT_EQ(r.err.rfind("geograd: error: ", 0), 0u) << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    }
+  };
+  const std::string out = " --out '" + dir.file("x.safetensors") + "'";
+  fails("train --preset pointnet-cls --data '" + toy() + "'" + out + " --ncf 16", 1, "--ncf does not apply");
+  fails("train --preset shrec_16 --data '" + toy() + "'" + out + " --points 64", 1, "--points does not apply");
+  fails("train --preset nope --data '" + toy() + "'" + out, 1, "dgcnn-cls");
+  fails("train --preset dgcnn-cls --data '" + toy() + "'" + out + " --points 32 --k 40", 1, "k = 40");
+  fails("train --preset dgcnn-cls --data '" + toy() + "'" + out + " --points 0", 2, "usage error");
+  write_bytes(dir.file("nan.xyz"), "0 0 0\n1 nan 0\n");
+  fails("classify --model '" + model + "' '" + dir.file("nan.xyz") + "'", 1, "nan.xyz");
+  write_bytes(dir.file("few.xyz"), "0 0 0\n1 0 0\n0 1 0\n");
+  fails("classify --model '" + model + "' '" + dir.file("few.xyz") + "'", 1, "few.xyz");
+  fails("classify --model '" + model + "' '" + dir.file("absent.xyz") + "'", 1, "absent.xyz");
+  fails("segment --model '" + model + "' '" + toy() + "/disc/test/disc_0.xyz' --out '" + dir.file("o.ply") + "'", 1,
+        "geograd classify");
+  fails("eval --model '" + model + "' --data '" + kShrec + "'", 1, "other classes");
+  fails("sample --data '" + dir.file("absent") + "' --out '" + dir.file("s.safetensors") + "'", 2, "usage error");
+}

@@ -1,0 +1,234 @@
+// Point-model data: listings, sampling determinism and normalisation, label
+// carrying from MeshCNN edge labels to points, augmentation, batching, bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "geograd/models/points/augment.h"
+#include "geograd/models/points/data.h"
+#include "io/io_test_util.h"
+#include "models/points_test_data.h"
+
+using namespace geograd;
+using namespace geograd::models::points;
+using geograd::testing::expect_io_error;
+using geograd::testing::ScratchDir;
+
+namespace {
+const std::string kShrec = std::string(GEOGRAD_REPO_DATA) + "/shrec_16_mini";
+const std::string kHuman = std::string(GEOGRAD_REPO_DATA) + "/human_seg_mini";
+
+CloudOptions options(int n, uint64_t seed = 0) {
+  CloudOptions o;
+  o.num_points = n;
+  o.seed = seed;
+  return o;
+}
+
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+}  // namespace
+
+TEST(PointData, ListsShrecMiniInMeshCnnLayout) {
+  const mesh::MeshDataset train = list_point_split(kShrec, "train", "cls");
+  const mesh::MeshDataset test = list_point_split(kShrec, "test", "cls");
+  EXPECT_EQ(train.classes, (std::vector<std::string>{"alien", "glasses", "hand", "octopus", "pliers", "shark"}));
+  EXPECT_EQ(train.samples.size(), 96u);
+  EXPECT_EQ(test.samples.size(), 24u);
+  EXPECT_EQ(test.samples.front().label, 0);
+  EXPECT_EQ(test.samples.back().label, 5);
+  EXPECT_TRUE(std::is_sorted(train.samples.begin(), train.samples.end(),
+                             [](const auto& a, const auto& b) { return a.label < b.label; }));
+}
+
+TEST(PointData, FlatClassFoldersSplitEveryFifthFileToTest) {
+  ScratchDir dir;
+  for (const char* c : {"b", "a"}) {
+    std::filesystem::create_directories(dir.path() / c);
+    for (int i = 0; i < 7; ++i) write_text((dir.path() / c / (std::string(c) + std::to_string(i) + ".txt")).string(), "0,0,0\n");
+  }
+  const mesh::MeshDataset train = list_point_split(dir.path().string(), "train", "cls");
+  const mesh::MeshDataset test = list_point_split(dir.path().string(), "test", "cls");
+  EXPECT_EQ(train.classes, (std::vector<std::string>{"a", "b"}));
+  ASSERT_EQ(test.samples.size(), 2u);  // position 4 of each class's 7 files
+  EXPECT_EQ(test.samples[0].name, "a4");
+  EXPECT_EQ(test.samples[1].name, "b4");
+  EXPECT_EQ(test.samples[1].label, 1);
+  EXPECT_EQ(train.samples.size(), 12u);
+}
+
+TEST(PointData, ModelNetSubsetListsWithoutSplitFolders) {
+  const std::string root = std::string(GEOGRAD_SHARED_DATA) + "/modelnet40_normal_resampled_subset";
+  if (!std::filesystem::is_directory(root)) GTEST_SKIP() << root << " is not staged";
+  const mesh::MeshDataset train = list_point_split(root, "train", "cls");
+  const mesh::MeshDataset test = list_point_split(root, "test", "cls");
+  EXPECT_EQ(train.classes.size(), 39u);
+  EXPECT_EQ(train.samples.size() + test.samples.size(), 156u);
+  const PointExample ex = load_cloud(test.samples.front().mesh_path, options(1024));
+  EXPECT_EQ(ex.xyz.size(), 3u * 1024);
+  EXPECT_EQ(ex.normals.size(), 3u * 1024);  // the x,y,z,nx,ny,nz rows carry normals
+}
+
+TEST(PointData, MeshSamplingIsDeterministicPerFileAndNormalised) {
+  const mesh::MeshDataset train = list_point_split(kShrec, "train", "cls");
+  const std::string path = train.samples[3].mesh_path;
+  const PointExample a = load_cloud(path, options(512, 1)), b = load_cloud(path, options(512, 1));
+  const PointExample c = load_cloud(path, options(512, 2));
+  EXPECT_EQ(a.xyz, b.xyz);
+  EXPECT_NE(a.xyz, c.xyz);
+  EXPECT_EQ(a.normals.size(), a.xyz.size());
+  double centroid[3] = {0, 0, 0}, rmax = 0;
+  for (int i = 0; i < 512; ++i) {
+    double r2 = 0;
+    for (int d = 0; d < 3; ++d) centroid[d] += a.xyz[3 * i + d] / 512.0, r2 += a.xyz[3 * i + d] * a.xyz[3 * i + d];
+    rmax = std::max(rmax, std::sqrt(r2));
+  }
+  for (double v : centroid) EXPECT_NEAR(v, 0, 1e-5);
+  EXPECT_NEAR(rmax, 1, 1e-5);
+  // The seed depends on the file name, not on where the file sits in a listing.
+  EXPECT_NE(load_cloud(train.samples[4].mesh_path, options(512, 1)).xyz, a.xyz);
+  EXPECT_NE(file_seed(1, "T1"), file_seed(1, "T2"));
+}
+
+TEST(PointData, SplitLoadsEveryFileOnceWithLabels) {
+  const mesh::MeshDataset test = list_point_split(kShrec, "test", "cls");
+  const std::vector<PointExample> clouds = load_split(test, "cls", options(64, 5));
+  ASSERT_EQ(clouds.size(), 24u);
+  for (size_t i = 0; i < clouds.size(); ++i) {
+    EXPECT_EQ(clouds[i].label, test.samples[i].label);
+    EXPECT_EQ(clouds[i].xyz, load_cloud(test.samples[i].mesh_path, options(64, 5)).xyz) << i;
+  }
+}
+
+TEST(PointData, FaceLabelsAreTheMajorityOfTheEdgeLabels) {
+  // Tetrahedron; MeshCNN edge order (first appearance over faces, sides v0v1, v1v2, v2v0):
+  // f0 (0,1,2): e0=01 e1=12 e2=20; f1 (0,3,1): e3=03 e4=31 e0; f2 (1,3,2): e4 e5=32 e1; f3 (0,2,3): e2 e5 e3.
+  const std::vector<double> v = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const std::vector<int32_t> f = {0, 1, 2, 0, 3, 1, 1, 3, 2, 0, 2, 3};
+  const std::vector<int32_t> edge_labels = {0, 1, 1, 2, 1, 2};
+  std::vector<int32_t> kept;
+  const std::vector<int32_t> faces = face_labels_from_edges("tet", v, f, edge_labels, kept);
+  // f0 {0,1,1} -> 1; f1 {2,1,0} all differ -> smallest 0; f2 {1,2,1} -> 1; f3 {1,2,2} -> 2.
+  EXPECT_EQ(faces, (std::vector<int32_t>{1, 0, 1, 2}));
+  EXPECT_EQ(kept, f);
+  EXPECT_THROW(face_labels_from_edges("tet", v, f, {0, 1, 2}, kept), IoError);
+}
+
+TEST(PointData, PointsTakeTheLabelOfTheFaceTheyLieOn) {
+  // Two unit squares far apart along x; all edges of the left one labelled 1, of the right one 2.
+  ScratchDir dir;
+  write_text(dir.file("two.obj"),
+             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 5 0 0\nv 6 0 0\nv 6 1 0\nv 5 1 0\n"
+             "f 1 2 3\nf 1 3 4\nf 5 6 7\nf 5 7 8\n");
+  write_text(dir.file("two.eseg"), "1\n1\n1\n1\n1\n2\n2\n2\n2\n2\n");
+  const PointExample ex = load_labelled_mesh(dir.file("two.obj"), dir.file("two.eseg"), 1, 2, options(300, 3));
+  ASSERT_EQ(ex.point_labels.size(), 300u);
+  std::set<int32_t> seen;
+  for (int i = 0; i < 300; ++i) {
+    EXPECT_EQ(ex.point_labels[i], ex.xyz[3 * i] > 0 ? 1 : 0) << "point " << i << " x " << ex.xyz[3 * i];
+    seen.insert(ex.point_labels[i]);
+  }
+  EXPECT_EQ(seen.size(), 2u);
+}
+
+TEST(PointData, HumanSegMiniCarriesLabelsOfEveryPart) {
+  const mesh::MeshDataset test = list_point_split(kHuman, "test", "seg");
+  ASSERT_EQ(test.samples.size(), 4u);
+  EXPECT_EQ(test.num_classes(), 8);
+  const std::vector<PointExample> clouds = load_split(test, "seg", options(2048, 0));
+  std::set<int32_t> seen;
+  for (const PointExample& ex : clouds) {
+    ASSERT_EQ(ex.point_labels.size(), 2048u);
+    seen.insert(ex.point_labels.begin(), ex.point_labels.end());
+  }
+  EXPECT_EQ(seen.size(), 8u);
+}
+
+TEST(PointData, BadCloudsAreErrorsNamingTheFile) {
+  ScratchDir dir;
+  write_text(dir.file("empty.xyz"), "");
+  write_text(dir.file("nan.xyz"), "0 0 0\nnan 1 2\n1 1 1\n");
+  write_text(dir.file("same.xyz"), "1 2 3\n1 2 3\n1 2 3\n1 2 3\n");
+  write_text(dir.file("three.xyz"), "0 0 0\n1 0 0\n0 1 0\n");
+  expect_io_error([&] { load_cloud(dir.file("empty.xyz"), options(2)); }, {"empty.xyz"});
+  expect_io_error([&] { load_cloud(dir.file("nan.xyz"), options(2)); }, {"nan.xyz"});
+  expect_io_error([&] { load_cloud(dir.file("same.xyz"), options(4)); }, {"same.xyz", "coincide"});
+  expect_io_error([&] { load_cloud(dir.file("three.xyz"), options(8)); }, {"three.xyz", "8"});
+  expect_io_error([&] { load_cloud(dir.file("missing.xyz"), options(8)); }, {"missing.xyz"});
+  write_text(dir.file("flat.obj"), "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");  // no area to sample
+  expect_io_error([&] { load_cloud(dir.file("flat.obj"), options(8)); }, {"flat.obj", "area"});
+  CloudOptions few = options(3);
+  few.k = 20;
+  try {
+    load_cloud(dir.file("three.xyz"), few);
+    ADD_FAILURE() << "k > points accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("k = 20"), std::string::npos) << e.what();
+  }
+  few = options(3);
+  few.need_normals = true;
+  expect_io_error([&] { load_cloud(dir.file("three.xyz"), few); }, {"three.xyz", "normals"});
+}
+
+TEST(PointAugment, EachStepDoesWhatTheRecipeSays) {
+  Rng data(3);
+  const std::vector<float> base = geograd::testing::toy_cloud(false, 50, data);
+  auto run = [&](const PointAugment& a, uint64_t seed) {
+    std::vector<float> p = base;
+    Rng rng(seed);
+    augment_cloud(p.data(), nullptr, nullptr, 50, a, rng);
+    return p;
+  };
+  PointAugment rot;
+  rot.rotate_up = true;
+  const std::vector<float> r = run(rot, 1);
+  for (int i = 0; i < 50; ++i) {
+    EXPECT_EQ(r[3 * i + 1], base[3 * i + 1]);  // y untouched
+    EXPECT_NEAR(std::hypot(r[3 * i], r[3 * i + 2]), std::hypot(base[3 * i], base[3 * i + 2]), 1e-5);
+  }
+  EXPECT_NE(r, base);
+  PointAugment scale;
+  scale.scale_lo = 2.0 / 3, scale.scale_hi = 1.5, scale.scale_per_axis = true;
+  const std::vector<float> s = run(scale, 2);
+  const double sx = s[0] / base[0], sz = s[2] / base[2];
+  EXPECT_GE(sx, 2.0 / 3 - 1e-6);
+  EXPECT_LE(sx, 1.5 + 1e-6);
+  EXPECT_GT(std::fabs(sx - sz), 1e-6);  // per axis
+  for (int i = 1; i < 50; ++i) EXPECT_NEAR(s[3 * i] / base[3 * i], sx, 1e-4);
+  PointAugment jitter;
+  jitter.jitter_sigma = 0.01, jitter.jitter_clip = 0.05;
+  const std::vector<float> j = run(jitter, 3);
+  double worst = 0;
+  for (size_t i = 0; i < j.size(); ++i) worst = std::max(worst, std::fabs(double(j[i]) - base[i]));
+  EXPECT_GT(worst, 0);
+  EXPECT_LE(worst, 0.05 + 1e-6);
+  EXPECT_EQ(run(jitter, 3), j);
+}
+
+TEST(PointBatch, AugmentationIsPerExampleAndShuffleKeepsLabelsWithTheirPoints) {
+  PointModelConfig c;
+  c.architecture = "pointnet";
+  c.task = "seg";
+  c.num_classes = 2;
+  c.num_points = 40;
+  Rng data(4);
+  PointExample ex;
+  ex.xyz = geograd::testing::toy_cloud(true, 40, data);
+  for (int i = 0; i < 40; ++i) ex.point_labels.push_back(ex.xyz[3 * i + 1] > 0);
+  PointAugment shuffle;
+  shuffle.shuffle = true;
+  const Batch a = make_batch({&ex, &ex}, c, &shuffle, 9, 1, {5, 6});
+  const Batch b = make_batch({&ex}, c, &shuffle, 9, 1, {6});
+  const Batch other_epoch = make_batch({&ex}, c, &shuffle, 9, 2, {6});
+  ASSERT_EQ(a.input.xyz.shape(), (Shape{2, 40, 3}));
+  const float* pa = a.input.xyz.data<float>();
+  EXPECT_TRUE(std::equal(pa + 120, pa + 240, b.input.xyz.data<float>()));  // example 6 alike in both batches
+  EXPECT_FALSE(std::equal(pa, pa + 120, pa + 120));
+  EXPECT_FALSE(std::equal(pa + 120, pa + 240, other_epoch.input.xyz.data<float>()));
+  for (int r = 0; r < 80; ++r) EXPECT_EQ(a.targets.data<int32_t>()[r], pa[3 * r + 1] > 0 ? 1 : 0) << r;
+  const Batch clean = make_batch({&ex}, c);
+  EXPECT_TRUE(std::equal(ex.xyz.begin(), ex.xyz.end(), clean.input.xyz.data<float>()));
+}

@@ -1,0 +1,72 @@
+#pragma once
+// Shared by the point-model tests: a toy, linearly separable point-cloud dataset
+// written as .xyz files, and a tiny network (per-point Linear + ReLU, max over
+// the points, Linear; for seg the global feature is added back to each point)
+// standing in for DGCNN / PointNet in tests of data, training and checkpoints.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "geograd/core/random.h"
+#include "geograd/models/points/network.h"
+#include "geograd/nn/linear.h"
+#include "geograd/ops/ops.h"
+
+namespace geograd::testing {
+
+inline void write_xyz(const std::string& path, const std::vector<float>& xyz) {
+  std::ofstream out(path);
+  for (size_t i = 0; i + 2 < xyz.size(); i += 3) out << xyz[i] << " " << xyz[i + 1] << " " << xyz[i + 2] << "\n";
+}
+
+// Class "disc": points in the xz-plane (y = 0); class "line": points on the y axis.
+// Separable whatever the rotation about y, scaling or jitter of the recipes.
+inline std::vector<float> toy_cloud(bool line, int n, Rng& rng) {
+  std::vector<float> p(3 * n);
+  for (int i = 0; i < n; ++i) {
+    if (line) {
+      p[3 * i + 1] = static_cast<float>(rng.uniform(-1, 1));
+    } else {
+      const double a = rng.uniform() * 6.283185307179586, r = std::sqrt(rng.uniform());
+      p[3 * i] = static_cast<float>(r * std::cos(a));
+      p[3 * i + 2] = static_cast<float>(r * std::sin(a));
+    }
+  }
+  return p;
+}
+
+// <root>/{disc,line}/{train,test}/<n>.xyz
+inline void write_toy_dataset(const std::filesystem::path& root, int train_per_class, int test_per_class,
+                              int points) {
+  Rng rng(7);
+  for (const char* cls : {"disc", "line"})
+    for (const char* split : {"train", "test"}) {
+      const std::filesystem::path dir = root / cls / split;
+      std::filesystem::create_directories(dir);
+      const int n = std::string(split) == "train" ? train_per_class : test_per_class;
+      for (int i = 0; i < n; ++i)
+        write_xyz((dir / (std::string(cls) + "_" + std::to_string(i) + ".xyz")).string(),
+                  toy_cloud(std::string(cls) == "line", points, rng));
+    }
+}
+
+class TinyPointNetwork : public models::points::PointNetwork {
+ public:
+  explicit TinyPointNetwork(const models::points::PointModelConfig& c) : seg_(c.task == "seg") {
+    point_ = register_module("point", std::make_shared<nn::Linear>(3, 16));
+    head_ = register_module("head", std::make_shared<nn::Linear>(16, c.num_classes));
+  }
+  Tensor forward(const models::points::PointBatch& batch) override {
+    const Tensor h = relu(point_->forward(batch.xyz));       // (B, N, 16)
+    const Tensor g = max(h, {1}, true);                        // (B, 1, 16)
+    return seg_ ? head_->forward(h + g) : head_->forward(reshape(g, {g.size(0), g.size(2)}));
+  }
+
+ private:
+  bool seg_;
+  std::shared_ptr<nn::Linear> point_, head_;
+};
+
+}  // namespace geograd::testing

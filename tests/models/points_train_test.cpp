@@ -1,0 +1,186 @@
+// Training point models end to end with a tiny network: accuracy improves on a
+// separable toy set, the run's files appear, resume continues bit for bit,
+// checkpoints round-trip with their metadata.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "geograd/core/random.h"
+#include "geograd/io/checkpoint.h"
+#include "geograd/io/mesh_io.h"
+#include "geograd/models/points/config_json.h"
+#include "geograd/models/points/data.h"
+#include "geograd/models/points/evaluate.h"
+#include "geograd/models/points/inference.h"
+#include "geograd/models/points/model_file.h"
+#include "geograd/models/points/train.h"
+#include "io/io_test_util.h"
+#include "models/points_test_data.h"
+
+using namespace geograd;
+using namespace geograd::models::points;
+using geograd::testing::ScratchDir;
+
+namespace {
+const NetworkBuilder kTiny = [](const PointModelConfig& c) -> std::unique_ptr<PointNetwork> {
+  return std::make_unique<geograd::testing::TinyPointNetwork>(c);
+};
+
+PointTrainRequest toy_request(const ScratchDir& dir, const std::string& out) {
+  geograd::testing::write_toy_dataset(dir.path() / "toy", 12, 6, 64);
+  PointTrainRequest r;
+  r.preset = "pointnet-cls";
+  r.data_dir = (dir.path() / "toy").string();
+  r.out_path = out.empty() ? "" : dir.file(out);
+  r.epochs = 2;
+  r.batch_size = 6;
+  r.num_points = 64;
+  r.lr = 0.05;
+  r.seed = 11;
+  r.quiet = true;
+  return r;
+}
+
+int count_lines(const std::string& path) {
+  std::ifstream in(path);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += !line.empty();
+  return n;
+}
+}  // namespace
+
+TEST(PointTrain, TwoEpochsLearnASeparableToySet) {
+  ScratchDir dir;
+  const PointTrainRequest req = toy_request(dir, "toy.safetensors");
+  // The untrained network, built as train_points builds it.
+  PointModelConfig c = resolve_preset(req).config;
+  c.num_classes = 2;
+  manual_seed(req.seed);
+  auto untrained = kTiny(c);
+  CloudOptions o;
+  o.num_points = 64;
+  o.seed = req.seed;
+  const std::vector<PointExample> test = load_split(list_point_split(req.data_dir, "test", "cls"), "cls", o);
+  const double before = evaluate(*untrained, test, c, 8).accuracy;
+
+  const train::TrainSummary s = train_points(req, kTiny);
+  ASSERT_EQ(s.epochs.size(), 2u);
+  EXPECT_LT(s.epochs[1].loss, s.epochs[0].loss);
+  EXPECT_TRUE(s.last().test.count("mean_class_accuracy"));
+  PointModel best = load_point_model(req.out_path, nullptr, kTiny);
+  const PointEvalResult after = evaluate(*best.net, test, best.config, 8);
+  EXPECT_LE(before, 0.75) << "the untrained network already separates the toy set: the test would prove nothing";
+  EXPECT_GT(after.accuracy, before);
+  EXPECT_GE(after.accuracy, 0.9) << "before training " << before;
+  EXPECT_DOUBLE_EQ(after.accuracy, s.best_accuracy);
+  EXPECT_EQ(after.clouds, 12);
+
+  EXPECT_TRUE(std::filesystem::exists(train::last_checkpoint_path(req.out_path)));
+  EXPECT_TRUE(std::filesystem::exists(train::curves_path(req.out_path)));
+  EXPECT_EQ(count_lines(train::metrics_path(req.out_path)), 2);
+  EXPECT_EQ(best.class_names, (std::vector<std::string>{"disc", "line"}));
+  EXPECT_EQ(best.preset, "pointnet-cls");
+  EXPECT_EQ(best.info.seed, 11u);
+  EXPECT_EQ(best.info.extra.at("num_points"), "64");
+  EXPECT_EQ(best.info.extra.at("task"), "cls");
+
+  // Inference on the files themselves agrees with the evaluation.
+  std::vector<std::string> files;
+  for (const PointExample& ex : test) files.push_back(ex.path);
+  const std::vector<CloudClassification> r = classify_files(best, collect_point_files({req.data_dir + "/line/test"}));
+  ASSERT_EQ(r.size(), 6u);
+  int line_right = 0;
+  for (const CloudClassification& each : r) line_right += each.label == 1;
+  EXPECT_GE(line_right, 5);
+}
+
+TEST(PointTrain, ResumeContinuesExactlyWhereTheRunStopped) {
+  ScratchDir dir;
+  PointTrainRequest full = toy_request(dir, "full.safetensors");
+  train_points(full, kTiny);
+  PointTrainRequest part = full;
+  part.out_path = dir.file("part.safetensors");
+  part.stop_after = 1;
+  EXPECT_EQ(train_points(part, kTiny).epochs.size(), 1u);
+  PointTrainRequest rest = part;
+  rest.stop_after.reset();
+  rest.resume_path = train::last_checkpoint_path(part.out_path);
+  const train::TrainSummary s = train_points(rest, kTiny);
+  ASSERT_EQ(s.epochs.size(), 2u);  // epoch 1 from the metrics file, then epoch 2
+  EXPECT_EQ(s.epochs[1].epoch, 2);
+  const PointModel a = load_point_model(train::last_checkpoint_path(full.out_path), nullptr, kTiny);
+  const PointModel b = load_point_model(train::last_checkpoint_path(part.out_path), nullptr, kTiny);
+  for (const auto& [name, t] : a.net->state())
+    EXPECT_EQ(t.to_vector<float>(), b.net->state().at(name).to_vector<float>()) << name;
+  // A checkpoint of another configuration is refused.
+  PointTrainRequest other = rest;
+  other.num_points = 32;
+  EXPECT_THROW(train_points(other, kTiny), Error);
+}
+
+TEST(PointModelFile, RoundTripKeepsWeightsConfigAndMetadata) {
+  ScratchDir dir;
+  PointModel m;
+  m.config = find_point_preset("dgcnn-seg").config;
+  m.config.num_classes = 3;
+  m.class_names = {"1", "2", "3"};
+  m.preset = "dgcnn-seg";
+  m.info.seed = 42;
+  manual_seed(1);
+  m.net = kTiny(m.config);
+  save_point_model(dir.file("m.safetensors"), m, {{"epoch", "7"}});
+  EXPECT_TRUE(is_point_checkpoint(dir.file("m.safetensors")));
+  const PointModel back = load_point_model(dir.file("m.safetensors"), nullptr, kTiny);
+  EXPECT_EQ(to_json(back.config), to_json(m.config));
+  EXPECT_EQ(back.class_names, m.class_names);
+  EXPECT_EQ(back.preset, "dgcnn-seg");
+  EXPECT_EQ(back.info.seed, 42u);
+  EXPECT_EQ(back.info.extra.at("epoch"), "7");
+  EXPECT_EQ(io::read_checkpoint_info(dir.file("m.safetensors")).architecture, "dgcnn");
+  for (const auto& [name, t] : m.net->state())
+    EXPECT_EQ(t.to_vector<float>(), back.net->state().at(name).to_vector<float>()) << name;
+
+  // Not a point model: a MeshCNN checkpoint, or metadata that disagrees with itself.
+  const std::string meshcnn = std::string(GEOGRAD_REPO_DATA) + "/models/shrec_16.safetensors";
+  EXPECT_FALSE(is_point_checkpoint(meshcnn));
+  geograd::testing::expect_io_error([&] { load_point_model(meshcnn, nullptr, kTiny); }, {"shrec_16", "meshcnn"});
+  PointModel wrong = std::move(m);
+  wrong.class_names = {"only"};
+  save_point_model(dir.file("w.safetensors"), wrong);
+  geograd::testing::expect_io_error([&] { load_point_model(dir.file("w.safetensors"), nullptr, kTiny); },
+                                    {"w.safetensors", "1 class names for 3 classes"});
+}
+
+TEST(PointTrain, SegmentationRunsOnHumanSegMini) {
+  ScratchDir dir;
+  PointTrainRequest r;
+  r.preset = "pointnet-seg";
+  r.data_dir = std::string(GEOGRAD_REPO_DATA) + "/human_seg_mini";
+  r.out_path = dir.file("seg.safetensors");
+  r.epochs = 1;
+  r.batch_size = 6;
+  r.num_points = 256;
+  r.quiet = true;
+  const train::TrainSummary s = train_points(r, kTiny);
+  const auto& t = s.last().test;
+  ASSERT_TRUE(t.count("miou") && t.count("accuracy"));
+  EXPECT_GT(t.at("miou"), 0);
+  EXPECT_LE(t.at("miou"), 1);
+  PointModel m = load_point_model(r.out_path, nullptr, kTiny);
+  EXPECT_EQ(m.class_names.size(), 8u);
+  const CloudSegmentation seg = segment_file(m, r.data_dir + "/test/shrec__1.obj");
+  ASSERT_EQ(seg.labels.size(), 256u);
+  ASSERT_EQ(seg.points.size(), 3u * 256);
+  // Points come back in the mesh's own coordinates: on its bounding box, not the unit sphere's.
+  const io::TriangleSoup mesh = io::read_mesh(r.data_dir + "/test/shrec__1.obj");
+  double lo = 1e30, hi = -1e30;
+  for (size_t i = 1; i < mesh.vertices.size(); i += 3) {
+    lo = std::min(lo, mesh.vertices[i]);
+    hi = std::max(hi, mesh.vertices[i]);
+  }
+  for (size_t i = 1; i < seg.points.size(); i += 3) {
+    EXPECT_GE(seg.points[i], lo - 1e-4);
+    EXPECT_LE(seg.points[i], hi + 1e-4);
+  }
+}
