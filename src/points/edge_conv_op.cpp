@@ -12,10 +12,12 @@
 // every entry,
 //   dy_ik = a * dz_ik - a * dbeta / n - a * invstd * dgamma / n * (y_ik - mean)
 // (train; the last two terms vanish in eval, where the statistics are constants).
-// The dense part is recomputed from P and Q entry by entry and scattered:
+// y at the selected entries is saved by forward (ysel); the dense part is
+// recomputed from P and Q entry by entry and scattered:
 //   dQ_i += dy_ik,  dP[idx_ik] += dy_ik.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <type_traits>
 #include <vector>
 
@@ -40,6 +42,80 @@ void for_each_task(int64_t B, int64_t C, const Body& body) {
       body(t / blocks, c0, std::min(C, c0 + kChannelBlock));
     }
   });
+}
+
+// One point, channels [c, c + W): over its k neighbours j = I[kk], the max of
+// v = sign * y with y = P[j] + q (ties keep the smaller kk) -> out = sign * max,
+// sel = its kk; with stats, adds sum_kk (y - pivot) and sum_kk (y - pivot)^2
+// (summed over kk in T, then in double) to acc1, acc2. The lanes are GCC/Clang
+// vectors (W channels of one register): GCC leaves the value-and-index select of
+// the plain loop scalar.
+template <class T>
+using IndexOf = std::conditional_t<sizeof(T) == 4, int32_t, int64_t>;  // same-width lane type for selects
+
+#if defined(__GNUC__)
+constexpr int64_t kLanes = 64 / 4;  // floats per 512-bit register
+template <bool stats, class T>
+inline void max_over_k_lanes(const T* P, const T* q, const int32_t* I, int64_t K, int64_t C, const T* sign,
+                             const T* pivot, T* out, int32_t* sel, double* acc1, double* acc2) {
+  constexpr int64_t W = kLanes;
+  typedef T V __attribute__((vector_size(W * sizeof(T))));
+  typedef IndexOf<T> VI __attribute__((vector_size(W * sizeof(T))));
+  auto load = [](const T* x) {
+    V v;
+    std::memcpy(&v, x, sizeof v);
+    return v;
+  };
+  const V qv = load(q), sg = load(sign), pv = load(pivot);
+  V y = load(P + int64_t{I[0]} * C) + qv, best = sg * y, d1 = y - pv, d2 = d1 * d1;
+  VI arg = {};
+  for (int64_t k = 1; k < K; ++k) {
+    y = load(P + int64_t{I[k]} * C) + qv;
+    const V v = sg * y;
+    if constexpr (stats) {
+      const V d = y - pv;
+      d1 += d, d2 += d * d;
+    }
+    const VI gt = v > best;  // strict: ties keep the smaller k
+    best = gt ? v : best;
+    arg = gt ? VI{} + static_cast<IndexOf<T>>(k) : arg;
+  }
+  for (int64_t c = 0; c < W; ++c) {
+    out[c] = sg[c] * best[c], sel[c] = static_cast<int32_t>(arg[c]);
+    if constexpr (stats) acc1[c] += double(d1[c]), acc2[c] += double(d2[c]);
+  }
+}
+#endif  // otherwise every channel takes max_over_k_one
+
+// The same for one channel.
+template <bool stats, class T>
+inline void max_over_k_one(const T* P, const T* q, const int32_t* I, int64_t K, int64_t C, const T* sign,
+                           const T* pivot, T* out, int32_t* sel, double* acc1, double* acc2) {
+  T y = P[int64_t{I[0]} * C] + *q, best = *sign * y, d1 = y - *pivot, d2 = d1 * d1;
+  int32_t arg = 0;
+  for (int64_t k = 1; k < K; ++k) {
+    y = P[int64_t{I[k]} * C] + *q;
+    const T v = *sign * y;
+    if constexpr (stats) {
+      const T d = y - *pivot;
+      d1 += d, d2 += d * d;
+    }
+    if (v > best) best = v, arg = static_cast<int32_t>(k);
+  }
+  *out = *sign * best, *sel = arg;
+  if constexpr (stats) *acc1 += double(d1), *acc2 += double(d2);
+}
+
+// `rows` rows of C: y = act(gamma * ((x - mean) * invstd) + beta). Restrict-
+// qualified (y is not x) and with the slope by value, so the loop vectorises.
+template <class T>
+void bn_act_rows(const T* __restrict x, T* __restrict y, int64_t rows, int64_t C, const T* __restrict gamma,
+                 const T* __restrict beta, const T* __restrict mean, const T* __restrict invstd, const T slope) {
+  for (int64_t r = 0; r < rows; ++r, x += C, y += C)
+    for (int64_t c = 0; c < C; ++c) {
+      const T z = gamma[c] * ((x[c] - mean[c]) * invstd[c]) + beta[c];
+      y[c] = z > T(0) ? z : slope * z;
+    }
 }
 
 // sum over b of part[b * C + c], in b order.
@@ -81,6 +157,7 @@ Tensor EdgeConvMax::forward(const Tensor& p_in, const Tensor& q_in, const Tensor
   GEOGRAD_CHECK_SHAPE(!training || n > 1, "edge_conv_max: expected more than 1 value per channel when training, got p ",
                       p_in.shape().str(), " with k = ", K);
   p = p_in, q = q_in, idx = idx_in, gamma = gamma_in, beta = beta_in;
+  ysel = Tensor::empty(p.shape(), p.dtype());
   Tensor out = Tensor::empty(p.shape(), p.dtype());
   sel = Tensor::empty(p.shape(), DType::I32);
   mean = Tensor::empty(Shape{C}, p.dtype());
@@ -90,7 +167,7 @@ Tensor EdgeConvMax::forward(const Tensor& p_in, const Tensor& q_in, const Tensor
     using T = decltype(zero);
     const T *pp = p.data<T>(), *pq = q.data<T>(), *pg = gamma.data<T>(), *pb = beta.data<T>();
     const int32_t* pi = idx.data<int32_t>();
-    T* po = out.data<T>();
+    T* po = ysel.data<T>();  // pass 1 writes y at the selected k here
     int32_t* ps = sel.data<int32_t>();
     // Sums are of y - pivot (the first entry's y): a one-pass variance without
     // cancellation when |mean| >> sigma. Per point they are summed over k in T,
@@ -100,45 +177,24 @@ Tensor EdgeConvMax::forward(const Tensor& p_in, const Tensor& q_in, const Tensor
     std::vector<double> s1(training ? B * C : 0), s2(training ? B * C : 0);
 
     // Pass 1: max over k of sign * y per (b, i, c) (the min of y where gamma < 0),
-    // kept in `out` for now. Branch-free inner loops over a block of channels;
-    // the sums only in training (a compile-time switch).
+    // kept in ysel (for backward); the sums only in training (a compile-time switch).
     auto pass1 = [&](auto with_stats) {
       constexpr bool stats = decltype(with_stats)::value;
       for_each_task(B, C, [&](int64_t b, int64_t c0, int64_t c1) {
         const T *P = pp + b * N * C, *Q = pq + b * N * C;
         const int32_t* I = pi + b * N * K;
-        const int64_t w = c1 - c0;
-        const T *sg = sign.data() + c0, *pv0 = pivot.data() + c0;
         double acc1[kChannelBlock] = {}, acc2[kChannelBlock] = {};
-        T best[kChannelBlock], d1[kChannelBlock], d2[kChannelBlock];
-        int32_t arg[kChannelBlock];
         for (int64_t i = 0; i < N; ++i) {
-          const T* qi = Q + i * C + c0;
-          const T* p0 = P + int64_t{I[i * K]} * C + c0;
-          for (int64_t c = 0; c < w; ++c) {
-            const T y = p0[c] + qi[c], d = y - pv0[c];
-            best[c] = sg[c] * y, arg[c] = 0, d1[c] = d, d2[c] = d * d;
-          }
-          for (int64_t k = 1; k < K; ++k) {
-            const T* pj = P + int64_t{I[i * K + k]} * C + c0;
-            const int32_t kk = static_cast<int32_t>(k);
-            for (int64_t c = 0; c < w; ++c) {
-              const T y = pj[c] + qi[c], v = sg[c] * y;
-              if constexpr (stats) {
-                const T d = y - pv0[c];
-                d1[c] += d, d2[c] += d * d;
-              }
-              const bool gt = v > best[c];  // strict: ties keep the smaller k
-              best[c] = gt ? v : best[c];
-              arg[c] = gt ? kk : arg[c];
-            }
-          }
-          T* o = po + (b * N + i) * C + c0;
-          int32_t* sl = ps + (b * N + i) * C + c0;
-          for (int64_t c = 0; c < w; ++c) {
-            o[c] = sg[c] * best[c], sl[c] = arg[c];
-            if constexpr (stats) acc1[c] += double(d1[c]), acc2[c] += double(d2[c]);
-          }
+          const int64_t o = (b * N + i) * C;
+          int64_t c = c0;
+#if defined(__GNUC__)
+          for (; c + kLanes <= c1; c += kLanes)
+            max_over_k_lanes<stats>(P + c, Q + i * C + c, I + i * K, K, C, sign.data() + c, pivot.data() + c,
+                                      po + o + c, ps + o + c, acc1 + (c - c0), acc2 + (c - c0));
+#endif
+          for (; c < c1; ++c)
+            max_over_k_one<stats>(P + c, Q + i * C + c, I + i * K, K, C, sign.data() + c, pivot.data() + c, po + o + c,
+                                 ps + o + c, acc1 + (c - c0), acc2 + (c - c0));
         }
         if constexpr (stats)
           for (int64_t c = c0; c < c1; ++c) s1[b * C + c] = acc1[c - c0], s2[b * C + c] = acc2[c - c0];
@@ -168,12 +224,9 @@ Tensor EdgeConvMax::forward(const Tensor& p_in, const Tensor& q_in, const Tensor
 
     // Pass 2: BN and the activation of the selected entry.
     const T sl = static_cast<T>(slope);
+    T* pout = out.data<T>();
     parallel_for(B * N, 256, [&](int64_t r0, int64_t r1) {
-      for (int64_t r = r0; r < r1; ++r)
-        for (int64_t c = 0; c < C; ++c) {
-          const T z = pg[c] * ((po[r * C + c] - pm[c]) * pv[c]) + pb[c];
-          po[r * C + c] = z > T(0) ? z : sl * z;
-        }
+      bn_act_rows(po + r0 * C, pout + r0 * C, r1 - r0, C, pg, pb, pm, pv, sl);
     });
   });
   return out;
@@ -185,7 +238,7 @@ std::vector<Tensor> EdgeConvMax::backward(const Tensor& g, Needs need) {
   dispatch_floating(p.dtype(), name, [&](auto zero) {
     using T = decltype(zero);
     const T *pp = p.data<T>(), *pq = q.data<T>(), *pg = gamma.data<T>(), *pb = beta.data<T>(), *pgo = g.data<T>();
-    const T *pm = mean.data<T>(), *pv = invstd.data<T>(), sl = static_cast<T>(slope);
+    const T *pm = mean.data<T>(), *pv = invstd.data<T>(), *py = ysel.data<T>(), sl = static_cast<T>(slope);
     const int32_t *pi = idx.data<int32_t>(), *ps = sel.data<int32_t>();
 
     // h = g * act'(z) at the selected entries, and the per-sample partials of dbeta, dgamma.
@@ -197,8 +250,7 @@ std::vector<Tensor> EdgeConvMax::backward(const Tensor& g, Needs need) {
       for (int64_t i = 0; i < N; ++i) {
         const int64_t r = b * N + i;
         for (int64_t c = c0; c < c1; ++c) {
-          const int64_t j = pi[r * K + ps[r * C + c]];
-          const T yhat = (pp[(b * N + j) * C + c] + pq[r * C + c] - pm[c]) * pv[c];
+          const T yhat = (py[r * C + c] - pm[c]) * pv[c];
           const T hv = pgo[r * C + c] * (pg[c] * yhat + pb[c] > T(0) ? T(1) : sl);
           ph[r * C + c] = hv;
           accb[c - c0] += double(hv);

@@ -2,9 +2,10 @@
 //   g(q, p) = |q|^2 - 2 q.p + |p|^2        (one GEMM per block: -2 Q P^T)
 // is within beta = (4C + 16) u (|q|^2 + max_p |p|^2) of the directly computed
 // distance (u = unit roundoff; a generous form of the usual dot-product bound).
-// If tau is the k-th smallest g, the true k nearest all have g <= tau + 2 beta, so
-// re-scoring just those candidates directly gives the exact answer, self included
-// at distance 0, whatever the rounding of the Gram trick.
+// If tau is at least the k-th smallest g (a cheap upper bound, below), the true k
+// nearest all have g <= tau + 2 beta, so re-scoring just those candidates directly
+// gives the exact answer, self included at distance 0, whatever the rounding of
+// the Gram trick.
 #include <limits>
 
 #if defined(__AVX__)
@@ -30,69 +31,49 @@ T squared_norm(const T* x, int64_t C) {
   return s;
 }
 
-// True if any of g[0..kLane) is below (or, with `inclusive`, at) t: one vector
-// comparison where the target has one, so the scans below skip a lane of values
-// per test (nearly all lanes hold nothing of interest). GCC does not vectorise
-// this reduction by itself.
+// True if any of g[0..kLane) is at most t: one vector comparison where the
+// target has one, so the scan below skips a lane of values per test (nearly all
+// lanes hold no candidate). GCC does not vectorise this reduction by itself.
 constexpr int64_t kLane = 16;
-template <bool inclusive, class T>
-inline bool any_below(const T* g, T t) {
+template <class T>
+inline bool any_at_most(const T* g, T t) {
   int hits = 0;
-  for (int64_t c = 0; c < kLane; ++c) hits += inclusive ? g[c] <= t : g[c] < t;
+  for (int64_t c = 0; c < kLane; ++c) hits += g[c] <= t;
   return hits != 0;
 }
 #if defined(__AVX512F__)
 template <>
-inline bool any_below<false, float>(const float* g, float t) {
-  return _mm512_cmp_ps_mask(_mm512_loadu_ps(g), _mm512_set1_ps(t), _CMP_LT_OQ) != 0;
-}
-template <>
-inline bool any_below<true, float>(const float* g, float t) {
+inline bool any_at_most<float>(const float* g, float t) {
   return _mm512_cmp_ps_mask(_mm512_loadu_ps(g), _mm512_set1_ps(t), _CMP_LE_OQ) != 0;
 }
 #elif defined(__AVX__)
-template <bool inclusive>
-inline bool any_below_avx(const float* g, float t) {
+template <>
+inline bool any_at_most<float>(const float* g, float t) {
   const __m256 v = _mm256_set1_ps(t);
-  constexpr int op = inclusive ? _CMP_LE_OQ : _CMP_LT_OQ;
-  return _mm256_movemask_ps(_mm256_or_ps(_mm256_cmp_ps(_mm256_loadu_ps(g), v, op),
-                                         _mm256_cmp_ps(_mm256_loadu_ps(g + 8), v, op))) != 0;
+  return _mm256_movemask_ps(_mm256_or_ps(_mm256_cmp_ps(_mm256_loadu_ps(g), v, _CMP_LE_OQ),
+                                         _mm256_cmp_ps(_mm256_loadu_ps(g + 8), v, _CMP_LE_OQ))) != 0;
 }
-template <>
-inline bool any_below<false, float>(const float* g, float t) { return any_below_avx<false>(g, t); }
-template <>
-inline bool any_below<true, float>(const float* g, float t) { return any_below_avx<true>(g, t); }
 #endif
 
-// The k-th smallest of g[0..n), exactly, by a bound and a filter: the minima of
-// the L residue classes j mod L are L distinct entries, so the k-th smallest of
-// them bounds the answer from above; the few entries at or below that bound
-// (about k of them) hold the answer. The class minima are one vectorised pass.
-// Rows too short for that (n < 2L) take one insertion pass instead.
+// An upper bound on the k-th smallest of g[0..n), cheap and usually tight: the
+// minima of the L residue classes j mod L are L distinct entries, so the k-th
+// smallest of them is at least the k-th smallest of all (exact when n < 2L).
+// The class minima are one vectorised pass. A loose bound only admits more
+// candidates to the direct re-scoring, never a wrong answer.
 template <class T>
-T kth_smallest(const T* g, int64_t n, int k, std::vector<T>& best) {
+T kth_upper_bound(const T* g, int64_t n, int k, std::vector<T>& scratch) {
   const int64_t L = std::max<int64_t>(64, (3 * k + kLane - 1) / kLane * kLane);
   if (n < 2 * L) {
-    best.assign(g, g + n);
-    std::nth_element(best.begin(), best.begin() + (k - 1), best.end());
-    return best[k - 1];
+    scratch.assign(g, g + n);
+  } else {
+    scratch.assign(g, g + L);
+    int64_t j = L;
+    for (; j + L <= n; j += L)
+      for (int64_t c = 0; c < L; ++c) scratch[c] = std::min(scratch[c], g[j + c]);
+    for (int64_t c = 0; j + c < n; ++c) scratch[c] = std::min(scratch[c], g[j + c]);
   }
-  best.assign(g, g + L);
-  int64_t j = L;
-  for (; j + L <= n; j += L)
-    for (int64_t c = 0; c < L; ++c) best[c] = std::min(best[c], g[j + c]);
-  for (int64_t c = 0; j + c < n; ++c) best[c] = std::min(best[c], g[j + c]);
-  std::nth_element(best.begin(), best.begin() + (k - 1), best.end());
-  const T bound = best[k - 1];
-  best.clear();
-  for (j = 0; j + kLane <= n; j += kLane)
-    if (any_below<true>(g + j, bound))
-      for (int64_t c = 0; c < kLane; ++c)
-        if (g[j + c] <= bound) best.push_back(g[j + c]);
-  for (; j < n; ++j)
-    if (g[j] <= bound) best.push_back(g[j]);
-  std::nth_element(best.begin(), best.begin() + (k - 1), best.end());
-  return best[k - 1];
+  std::nth_element(scratch.begin(), scratch.begin() + (k - 1), scratch.end());
+  return scratch[k - 1];
 }
 
 // Appends to `out` the j in [0, n) with g[j] <= cut, in index order.
@@ -101,7 +82,7 @@ void collect_at_most(const T* g, int64_t n, T cut, std::vector<int32_t>& out) {
   out.clear();
   int64_t j = 0;
   for (; j + kLane <= n; j += kLane)
-    if (any_below<true>(g + j, cut))
+    if (any_at_most(g + j, cut))
       for (int64_t c = 0; c < kLane; ++c)
         if (g[j + c] <= cut) out.push_back(static_cast<int32_t>(j + c));
   for (; j < n; ++j)
@@ -147,7 +128,7 @@ void knn_brute(const KnnCall<T>& c, int k, int32_t* idx, T* dist) {
         const T qn = squared_norm(q, c.C);
         T* g = s.gram.data() + r * c.N;
         for (int64_t j = 0; j < c.N; ++j) g[j] += qn + pn[j];
-        const T cut = kth_smallest(g, c.N, k, s.row) + 2 * beta_factor * (qn + pmax[b]);
+        const T cut = kth_upper_bound(g, c.N, k, s.row) + 2 * beta_factor * (qn + pmax[b]);
         collect_at_most(g, c.N, cut, s.candidates);
         const int64_t o = (b * c.M + m0 + r) * k;
         select_nearest(q, P, c.C, s.candidates, k, s.scored, idx + o, dist + o);

@@ -71,6 +71,27 @@ TEST(Knn, BruteForceMatchesReferenceFloatAndDouble) {
                                   KnnMethod::brute_force);
 }
 
+// The brute-force selection bounds the k-th Gram value by the minima of the
+// residue classes j mod 64 (src/points/knn_brute.cpp): exact also when that bound
+// is loose (the neighbours of a point all in its own class: rows j and j + 64 are
+// near copies), with exact ties (duplicated rows), on short rows (N < 128, where
+// the bound is exact), and for k near N.
+TEST(Knn, BruteForceExactWhateverTheResidueClassBound) {
+  Tensor p = random_cloud<float>(1, 1024, 64, 61, 0.0, 40);
+  float* v = p.data<float>();
+  Rng rng(62);
+  for (int64_t j = 64; j < 1024; ++j)
+    for (int64_t c = 0; c < 64; ++c) v[j * 64 + c] = v[(j - 64) * 64 + c] + static_cast<float>(1e-3 * rng.uniform(-1, 1));
+  expect_matches_reference<float>(p, p, 20, KnnMethod::brute_force);
+  const Tensor dup = random_cloud<float>(2, 1000, 64, 63, 0.0, 300);
+  expect_matches_reference<float>(dup, dup, 20, KnnMethod::brute_force);
+  const Tensor small = random_cloud<float>(2, 100, 32, 64, 0.0, 10);
+  expect_matches_reference<float>(small, small, 20, KnnMethod::brute_force);
+  expect_matches_reference<float>(small, small, 100, KnnMethod::brute_force);
+  const Tensor wide = random_cloud<double>(1, 333, 128, 65);
+  expect_matches_reference<double>(wide, wide, 300, KnnMethod::brute_force);
+}
+
 TEST(Knn, KdTreeMatchesReferenceWithDuplicates) {
   for (const int64_t C : {2, 3, 6}) {
     const Tensor p = random_cloud<float>(2, 500, C, 10 + C, 0.0, 120);

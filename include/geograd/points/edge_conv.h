@@ -32,6 +32,7 @@ struct EdgeConvMax {
   Tensor running_mean, running_var;  // (C'), updated in place in training
   // saved by forward
   Tensor p, q, idx, gamma, beta, sel;  // sel (B, N, C') int32: the chosen k
+  Tensor ysel;                         // (B, N, C'): y = P[idx] + Q at the chosen k
   Tensor mean, invstd;           // (C') statistics used (batch or running)
   Tensor forward(const Tensor& p, const Tensor& q, const Tensor& idx, const Tensor& gamma, const Tensor& beta);
   std::vector<Tensor> backward(const Tensor& g, Needs n);
