@@ -6,6 +6,7 @@
 // nearest all have g <= tau + 2 beta, so re-scoring just those candidates directly
 // gives the exact answer, self included at distance 0, whatever the rounding of
 // the Gram trick.
+#include <Eigen/Core>
 #include <limits>
 
 #if defined(__AVX__)
@@ -13,7 +14,6 @@
 #endif
 
 #include "geograd/core/parallel.h"
-#include "geograd/tensor/kernels.h"
 #include "knn_detail.h"
 
 namespace geograd::points::detail {
@@ -89,6 +89,18 @@ void collect_at_most(const T* g, int64_t n, T cut, std::vector<int32_t>& out) {
     if (g[j] <= cut) out.push_back(static_cast<int32_t>(j));
 }
 
+// g = -2 Q P^T for one block (Q rows x C, P N x C, g rows x N), always in the
+// input precision: kernels::gemm<float> may run in bfloat16 (the opt-in matmul
+// precision), whose rounding the bound beta above does not cover. The same Eigen
+// product kernels::gemm runs in float32, so the bits do not change.
+template <class T>
+void gram_block(const T* Q, const T* P, int64_t rows, int64_t N, int64_t C, T* g) {
+  using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const Eigen::Map<const Mat> q(Q, rows, C), p(P, N, C);
+  Eigen::Map<Mat> out(g, rows, N);
+  out.noalias() = T(-2) * q * p.transpose();
+}
+
 template <class T>
 struct Scratch {
   std::vector<T> gram, row;
@@ -122,7 +134,7 @@ void knn_brute(const KnnCall<T>& c, int k, int32_t* idx, T* dist) {
       const T* P = c.p + b * c.N * c.C;
       const T* Q = c.q + (b * c.M + m0) * c.C;
       const T* pn = pnorm.data() + b * c.N;
-      kernels::gemm<T>(false, true, rows, c.N, c.C, T(-2), Q, c.C, P, c.C, T(0), s.gram.data(), c.N);
+      gram_block(Q, P, rows, c.N, c.C, s.gram.data());
       for (int64_t r = 0; r < rows; ++r) {
         const T* q = Q + r * c.C;
         const T qn = squared_norm(q, c.C);

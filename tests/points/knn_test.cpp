@@ -9,6 +9,7 @@
 
 #include "geograd/core/parallel.h"
 #include "geograd/core/random.h"
+#include "geograd/tensor/gemm_bf16.h"
 
 namespace geograd::points {
 namespace {
@@ -90,6 +91,21 @@ TEST(Knn, BruteForceExactWhateverTheResidueClassBound) {
   expect_matches_reference<float>(small, small, 100, KnnMethod::brute_force);
   const Tensor wide = random_cloud<double>(1, 333, 128, 65);
   expect_matches_reference<double>(wide, wide, 300, KnnMethod::brute_force);
+}
+
+// The opt-in bfloat16 matmul precision must not reach the Gram products: their
+// rounding is far beyond the bound that makes the re-scoring exact.
+TEST(Knn, BruteForceExactUnderBf16MatmulPrecision) {
+  if (!bf16_gemm_available()) GTEST_SKIP() << "no AMX-BF16 on this CPU";
+  struct Restore {
+    MatmulPrecision old = matmul_precision();
+    ~Restore() { set_matmul_precision(old); }
+  } restore;
+  set_matmul_precision(MatmulPrecision::bf16);
+  const Tensor p = random_cloud<float>(2, 1024, 64, 71, 0.0, 50);
+  expect_matches_reference<float>(p, p, 20, KnnMethod::brute_force);
+  const Tensor q = random_cloud<float>(2, 300, 128, 72), r = random_cloud<float>(2, 700, 128, 73);
+  expect_matches_reference<float>(q, r, 20, KnnMethod::brute_force);
 }
 
 TEST(Knn, KdTreeMatchesReferenceWithDuplicates) {

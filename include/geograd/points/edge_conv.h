@@ -10,8 +10,8 @@
 // Per channel, BN + LeakyReLU is z -> act(a (y - mean) + beta) with a = gamma / sigma.
 // act is increasing, so max_k act(a y_k + b) = act(a max_k y + b) for a >= 0 and
 // act(a min_k y + b) for a < 0; the sign of a is the sign of gamma. The op keeps
-// only the selected k per (point, channel) and recomputes y from P and Q in
-// backward. The split into linear() for P/Q (autograd handles the weight and X)
+// only the selected k and its y per (point, channel) and recomputes the other
+// entries from P and Q in backward. The split into linear() for P/Q (autograd handles the weight and X)
 // and one registered op for "BN + act + max over k" keeps the fused op small.
 #include "geograd/nn/norm.h"
 #include "geograd/ops/record.h"
