@@ -8,13 +8,14 @@ def gbench_ms(b):
 
 
 def gbench_entries(data):
-    """{benchmark name without its /min_time:... /real_time parts: entry}; the median
+    """{benchmark name without its /min_time:..., /real_time, /process_time parts: entry}; the median
     aggregate stands for a benchmark run with repetitions."""
     out = {}
     for b in data.get("benchmarks", []):
         if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
             continue
-        name = "/".join(p for p in b.get("run_name", b["name"]).split("/") if ":" not in p and p != "real_time")
+        parts = b.get("run_name", b["name"]).split("/")
+        name = "/".join(p for p in parts if ":" not in p and p not in ("real_time", "process_time"))
         if b.get("run_type") == "aggregate" or name not in out:
             out[name] = b
     return out

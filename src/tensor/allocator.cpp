@@ -1,6 +1,5 @@
 #include "geograd/tensor/allocator.h"
 
-#include <algorithm>
 #include <cstdlib>
 #include <mutex>
 #include <new>
@@ -21,21 +20,10 @@ size_t size_class(size_t bytes) {
   return (bytes + step - 1) / step * step;
 }
 
-// Parked blocks below this total are always kept.
-constexpr int64_t kTrimFloor = int64_t{256} << 20;
-
 struct Cache {
   std::mutex mutex;
   std::unordered_map<size_t, std::vector<void*>> free_lists;
   AllocatorStats stats;
-
-  void release_all() {  // caller holds the mutex
-    for (auto& [cls, list] : free_lists) {
-      for (void* p : list) std::free(p);
-      stats.cached_bytes -= static_cast<int64_t>(cls * list.size());
-      list.clear();
-    }
-  }
 };
 Cache& cache() {
   static Cache* c = new Cache;  // never destroyed: tensors may outlive static teardown
@@ -58,14 +46,6 @@ void* cached_alloc(size_t bytes) {
       c.stats.cached_bytes -= static_cast<int64_t>(cls);
       ++c.stats.cache_hits;
       return p;
-    }
-    // A miss in a cache that holds more than is in use means the shapes changed
-    // (evaluation after training, a short last batch, another batch size): the
-    // parked blocks of the old shapes would only add to the peak, so they go back
-    // first. In steady state every request hits and nothing is released.
-    if (c.stats.cached_bytes > std::max(c.stats.live_bytes, kTrimFloor)) {
-      c.release_all();
-      ++c.stats.trims;
     }
     ++c.stats.system_allocs;
   }
@@ -94,7 +74,11 @@ AllocatorStats allocator_stats() {
 void release_cached() {
   Cache& c = cache();
   std::lock_guard<std::mutex> lock(c.mutex);
-  c.release_all();
+  for (auto& [cls, list] : c.free_lists) {
+    for (void* p : list) std::free(p);
+    c.stats.cached_bytes -= static_cast<int64_t>(cls * list.size());
+    list.clear();
+  }
 }
 
 }  // namespace geograd

@@ -8,6 +8,7 @@
 #include "geograd/core/error.h"
 #include "geograd/core/random.h"
 #include "geograd/io/atomic_file.h"
+#include "geograd/tensor/allocator.h"
 #include "geograd/train/progress.h"
 #include "geograd/train/svg_plot.h"
 
@@ -124,7 +125,11 @@ TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& sc
     scheduler.step();
     rec.loss = total.loss_sum / std::max<int64_t>(total.count, 1);
     rec.train_accuracy = static_cast<double>(total.correct) / std::max<int64_t>(total.count, 1);
+    // Evaluation allocates other shapes than training: hand the parked training
+    // buffers back before it and its own after it, so the two sets never add up.
+    release_cached();
     rec.test = task.evaluate();
+    release_cached();
     std::map<std::string, double> shown{{"loss", rec.loss}, {"train_acc", rec.train_accuracy}};
     for (const auto& [k, v] : rec.test) shown["test_" + k] = v;
     progress.end_epoch(shown);

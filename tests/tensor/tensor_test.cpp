@@ -84,28 +84,6 @@ TEST(Allocator, SteadyStateReusesBlocks) {
   EXPECT_GE(after.cache_hits - before.cache_hits, 10);
 }
 
-TEST(Allocator, ParkedBlocksOfOldShapesGoBackOnAMiss) {
-  release_cached();
-  const int64_t mib = 1 << 20;
-  {  // 400 MiB of one shape, then freed: parked
-    std::vector<Tensor> a;
-    for (int i = 0; i < 4; ++i) a.push_back(Tensor::empty({100 * mib / 4}));
-  }
-  const AllocatorStats parked = allocator_stats();
-  EXPECT_GE(parked.cached_bytes, 400 * mib);
-  // Another shape misses while 400 MiB are parked and little is in use: trimmed.
-  Tensor b = Tensor::empty({3 * mib});
-  const AllocatorStats after = allocator_stats();
-  EXPECT_EQ(after.trims, parked.trims + 1);
-  EXPECT_LT(after.cached_bytes, 1 * mib);
-  // The new shape is reused without fresh blocks from then on.
-  b = Tensor();
-  const AllocatorStats steady = allocator_stats();
-  for (int i = 0; i < 5; ++i) Tensor::empty({3 * mib});
-  EXPECT_EQ(allocator_stats().system_allocs, steady.system_allocs);
-  EXPECT_EQ(allocator_stats().trims, after.trims);
-}
-
 TEST(Allocator, BuffersAre64ByteAligned) {
   for (int n : {1, 3, 17, 1000, 123457}) {
     Tensor t = Tensor::empty({n});

@@ -8,6 +8,7 @@
 
 #include "geograd/core/error.h"
 #include "geograd/optim/sgd.h"
+#include "geograd/tensor/allocator.h"
 #include "geograd/train/trainer.h"
 
 using namespace geograd;
@@ -21,9 +22,14 @@ class ScriptedTask : public train::Task {
   int64_t num_train() const override { return 4; }
   train::StepResult train_batch(const std::vector<int64_t>& idx, int epoch) override {
     epoch_ = epoch;
+    Tensor::zeros({1 << 16});  // a training buffer, parked when freed
     return {1.0 * static_cast<double>(idx.size()), 0, static_cast<int64_t>(idx.size())};
   }
-  std::map<std::string, double> evaluate() override { return {{"accuracy", accuracy_.at(epoch_ - 1)}}; }
+  std::map<std::string, double> evaluate() override {
+    parked_at_evaluation = allocator_stats().cached_bytes;
+    return {{"accuracy", accuracy_.at(epoch_ - 1)}};
+  }
+  int64_t parked_at_evaluation = -1;
   void save(const std::string& path, const std::map<std::string, std::string>& extra,
             const std::map<std::string, Tensor>&) override {
     std::ofstream(path) << extra.at("epoch");
@@ -74,6 +80,7 @@ TEST(Trainer, ResumedRunKeepsTheBestEpochAndTheWholeHistory) {
   EXPECT_EQ(a.best_epoch, 2);
   EXPECT_EQ(read_all(out), "2");
   EXPECT_EQ(read_all(train::last_checkpoint_path(out)), "3");
+  EXPECT_EQ(task.parked_at_evaluation, 0) << "training buffers were still parked during evaluation";
 
   // Epoch 4 (0.8) is worse than epoch 2 (0.9): the best checkpoint must stay.
   TrainRun second(out);

@@ -2,10 +2,8 @@
 // Caching allocator for tensor buffers. Blocks are 64-byte aligned and rounded up
 // to size classes (four per power of two); a freed block goes back on its class's
 // free list and the next request of that class reuses it, so a training loop in
-// steady state asks the kernel for no fresh pages. Parked blocks go back to the
-// system when a request misses while they outweigh the blocks in use (and exceed
-// 256 MiB): the shapes changed, e.g. evaluation after training, and keeping both
-// sets would add their peaks. release_cached() returns them all.
+// steady state asks the kernel for no fresh pages. Memory is returned only by
+// release_cached().
 #include <cstddef>
 #include <cstdint>
 
@@ -19,7 +17,6 @@ struct AllocatorStats {
   int64_t cached_bytes = 0;   // parked on free lists
   int64_t system_allocs = 0;  // blocks ever obtained from the system
   int64_t cache_hits = 0;
-  int64_t trims = 0;          // times the parked blocks were returned on a miss
 };
 AllocatorStats allocator_stats();
 void release_cached();  // hand every parked block back to the system

@@ -9,7 +9,9 @@
 // A task supplies the model-specific parts (batching, loss, metrics, checkpoint
 // metadata) through the Task interface. A resumed run (the scheduler past epoch 0)
 // first reads the earlier epochs back from MODEL.metrics.jsonl, so the best
-// checkpoint, the metrics and the curves continue the run it resumes.
+// checkpoint, the metrics and the curves continue the run it resumes. The caching
+// allocator's parked blocks are released around each evaluation (training and
+// evaluation use different shapes; keeping both sets would add their peaks).
 #include <cstdint>
 #include <map>
 #include <string>
