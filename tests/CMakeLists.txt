@@ -34,3 +34,13 @@ endforeach()
 if(TARGET geograd AND TARGET geograd_io_tests)
   add_dependencies(geograd_io_tests geograd)
 endif()
+
+# The README's op tables are generated from the op headers; a new op without its
+# row (or a changed shape comment) fails here.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs.op_table_is_current
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/list_ops.py --check ${PROJECT_SOURCE_DIR}/README.md
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs.op_table_is_current PROPERTIES LABELS docs)
+endif()
