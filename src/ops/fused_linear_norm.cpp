@@ -19,18 +19,29 @@ void check_vec(const Tensor& p, int64_t O, const Tensor& x, const char* what) {
                       dtype_name(x.dtype()), " for input ", x.shape().str());
 }
 
-// Per-channel sums over rows of two quantities f(r, c) -> (u, v), in double, in
-// fixed blocks of rows combined in order. Returns {sum u (O), sum v (O)}.
+// Calls body(r0, r1, b) on the fixed blocks of kBlockRows rows, in parallel.
 template <class F>
-std::pair<std::vector<double>, std::vector<double>> column_sums(int64_t rows, int64_t O, const F& f) {
+void for_blocks(int64_t rows, const F& body) {
+  const int64_t blocks = (rows + kBlockRows - 1) / kBlockRows;
+  parallel_for(blocks, 1, [&](int64_t b0, int64_t b1) {
+    for (int64_t b = b0; b < b1; ++b) body(b * kBlockRows, std::min(rows, (b + 1) * kBlockRows), b);
+  });
+}
+
+// Per-channel sums over rows of two quantities f(r, c) -> (u, v), in double, in
+// fixed blocks of rows combined in order. prepare(r0, r1) runs on each block
+// first (the forward GEMM, so z is summed while it is in cache).
+// Returns {sum u (O), sum v (O)}.
+template <class F, class P>
+std::pair<std::vector<double>, std::vector<double>> column_sums(int64_t rows, int64_t O, const F& f,
+                                                                const P& prepare) {
   const int64_t blocks = (rows + kBlockRows - 1) / kBlockRows;
   std::vector<double> part(static_cast<size_t>(blocks * 2 * O), 0.0);
-  parallel_for(blocks, 1, [&](int64_t b0, int64_t b1) {
-    for (int64_t b = b0; b < b1; ++b) {
-      double* su = part.data() + b * 2 * O;
-      double* sv = su + O;
-      for (int64_t r = b * kBlockRows; r < std::min(rows, (b + 1) * kBlockRows); ++r) f(r, su, sv);
-    }
+  for_blocks(rows, [&](int64_t r0, int64_t r1, int64_t b) {
+    prepare(r0, r1);
+    double* su = part.data() + b * 2 * O;
+    double* sv = su + O;
+    for (int64_t r = r0; r < r1; ++r) f(r, su, sv);
   });
   std::vector<double> u(static_cast<size_t>(O), 0.0), v(static_cast<size_t>(O), 0.0);
   for (int64_t b = 0; b < blocks; ++b)
@@ -39,6 +50,10 @@ std::pair<std::vector<double>, std::vector<double>> column_sums(int64_t rows, in
       v[c] += part[b * 2 * O + O + c];
     }
   return {u, v};
+}
+template <class F>
+std::pair<std::vector<double>, std::vector<double>> column_sums(int64_t rows, int64_t O, const F& f) {
+  return column_sums(rows, O, f, [](int64_t, int64_t) {});
 }
 
 template <class T>
@@ -125,32 +140,32 @@ Tensor LinearNormAct::forward(const Tensor& input, const Tensor& weight, const T
   Tensor out;
   dispatch_floating(input.dtype(), name, [&](auto zero) {
     using T = decltype(zero);
-    // z = x W^T (+ b in eval; in training b only moves the mean).
-    Tensor zz = input;
-    if (weight.defined()) {
-      zz = Tensor::empty(os, input.dtype());
-      T* pz = zz.data<T>();
-      T beta0 = T(0);
-      if (has_bias && !o.training) {
-        const T* pb = bias.data<T>();
-        parallel_for(rows, 1024, [&](int64_t r0, int64_t r1) {
-          for (int64_t r = r0; r < r1; ++r) std::copy(pb, pb + O, pz + r * O);
-        });
-        beta0 = T(1);
-      }
-      kernels::gemm<T>(false, true, rows, O, C, T(1), input.data<T>(), C, weight.data<T>(), C, beta0, pz, O);
-    }
+    // z = x W^T (+ b in eval; in training b only moves the mean), one block of
+    // rows at a time next to the pass that reads it.
+    Tensor zz = weight.defined() ? Tensor::empty(os, input.dtype()) : input;
+    T* pzw = weight.defined() ? zz.data<T>() : nullptr;
+    const bool add_bias = has_bias && !o.training;
+    auto linear = [&](int64_t r0, int64_t r1) {
+      if (!pzw) return;
+      if (add_bias)
+        for (int64_t r = r0; r < r1; ++r) std::copy(bias.data<T>(), bias.data<T>() + O, pzw + r * O);
+      kernels::gemm<T>(false, true, r1 - r0, O, C, T(1), input.data<T>() + r0 * C, C, weight.data<T>(), C,
+                       add_bias ? T(1) : T(0), pzw + r0 * O, O);
+    };
     const T* pz = zz.data<T>();
     double *sc = scale.data<double>(), *sh = shift.data<double>();
     if (o.training) {
-      auto sums = column_sums(rows, O, [&](int64_t r, double* s1, double* s2) {
-        const T* zr = pz + r * O;
-        for (int64_t c = 0; c < O; ++c) {
-          const double v = zr[c];
-          s1[c] += v;
-          s2[c] += v * v;
-        }
-      });
+      auto sums = column_sums(
+          rows, O,
+          [&](int64_t r, double* s1, double* s2) {
+            const T* zr = pz + r * O;
+            for (int64_t c = 0; c < O; ++c) {
+              const double v = zr[c];
+              s1[c] += v;
+              s2[c] += v * v;
+            }
+          },
+          linear);
       const double n = static_cast<double>(rows);
       for (int64_t c = 0; c < O; ++c) {
         const double mean = sums.first[c] / n, var = std::max(0.0, sums.second[c] / n - mean * mean);
@@ -176,7 +191,9 @@ Tensor LinearNormAct::forward(const Tensor& input, const Tensor& weight, const T
     out = (!keep && weight.defined()) ? zz : Tensor::empty(os, input.dtype());
     T* po = out.data<T>();
     const T slope = slope_of<T>(o);
-    parallel_for(rows, 256, [&](int64_t r0, int64_t r1) {
+    // In eval the statistics are known up front: the GEMM runs in the same pass.
+    for_blocks(rows, [&](int64_t r0, int64_t r1, int64_t) {
+      if (!o.training) linear(r0, r1);
       for (int64_t r = r0; r < r1; ++r) apply_row(pz + r * O, a.data(), cc.data(), slope, po + r * O, O);
     });
     if (keep) z = zz;
@@ -221,10 +238,17 @@ std::vector<Tensor> LinearNormAct::backward(const Tensor& g, Needs need) {
     }
     Tensor dz = Tensor::empty(z.shape(), z.dtype());
     T* pd = dz.data<T>();
-    parallel_for(rows, 256, [&](int64_t r0, int64_t r1) {
+    const int64_t C = w.defined() ? w.size(1) : O;
+    const bool want_dx = w.defined() && need[0];
+    if (want_dx) gx = Tensor::empty(x.shape(), x.dtype());
+    for_blocks(rows, [&](int64_t r0, int64_t r1, int64_t) {
       for (int64_t r = r0; r < r1; ++r)
         dz_row(pz + r * O, pg + r * O, a.data(), cc.data(), scT.data(), shT.data(), k.data(), m1.data(), m2.data(),
                slope, pd + r * O, O);
+      // dX = dZ W on this block while its dZ is in cache.
+      if (want_dx)
+        kernels::gemm<T>(false, false, r1 - r0, C, O, T(1), pd + r0 * O, O, w.data<T>(), C, T(0),
+                         gx.data<T>() + r0 * C, C);
     });
     if (has_bias && need[2]) {
       // Under batch statistics the bias cancels: its gradient is exactly zero.
@@ -235,11 +259,6 @@ std::vector<Tensor> LinearNormAct::backward(const Tensor& g, Needs need) {
     if (!w.defined()) {
       if (need[0]) gx = dz.view_as_shape(x.shape());
       return;
-    }
-    const int64_t C = w.size(1);
-    if (need[0]) {  // dX = dZ W
-      gx = Tensor::empty(x.shape(), x.dtype());
-      kernels::gemm<T>(false, false, rows, C, O, T(1), pd, O, w.data<T>(), C, T(0), gx.data<T>(), C);
     }
     if (need[1]) {  // dW = dZ^T X
       gw = Tensor::empty(w.shape(), w.dtype());

@@ -90,6 +90,15 @@ void gemm_serial(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T 
   }
   ConstMap A(a, trans_a ? k : m, trans_a ? m : k, Stride(lda));
   ConstMap B(b, trans_b ? n : k, trans_b ? k : n, Stride(ldb));
+  if (trans_a && !trans_b && m > n) {
+    // A^T B with m > n (weight gradients dZ^T X): Eigen packs far less when the
+    // result is column-major (measured for 1024 x 128 x 32768: 135 -> 83 ms), so
+    // compute it into a small column-major buffer and copy.
+    Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> t(m, n);
+    t.noalias() = alpha * A.transpose() * B;
+    if (beta == T(0)) C = t; else C = beta * C + t;
+    return;
+  }
   auto run = [&](const auto& opA, const auto& opB) {
     if (beta == T(0)) {
       C.noalias() = alpha * opA * opB;
