@@ -12,6 +12,7 @@ namespace ops {
 namespace {
 
 constexpr int64_t kBlockRows = 256;  // rows per partial sum: fixes the summation order
+constexpr int64_t kGroupBlocks = 16;  // blocks per partial weight gradient
 
 void check_vec(const Tensor& p, int64_t O, const Tensor& x, const char* what) {
   GEOGRAD_CHECK_SHAPE(!p.defined() || (p.dim() == 1 && p.size(0) == O && p.dtype() == x.dtype()),
@@ -140,17 +141,14 @@ Tensor LinearNormAct::forward(const Tensor& input, const Tensor& weight, const T
   Tensor out;
   dispatch_floating(input.dtype(), name, [&](auto zero) {
     using T = decltype(zero);
-    // z = x W^T (+ b in eval; in training b only moves the mean), one block of
-    // rows at a time next to the pass that reads it.
+    // z = x W^T without the bias (in training it only moves the mean, in eval it
+    // goes into the shift), one block of rows at a time next to the pass that reads it.
     Tensor zz = weight.defined() ? Tensor::empty(os, input.dtype()) : input;
     T* pzw = weight.defined() ? zz.data<T>() : nullptr;
-    const bool add_bias = has_bias && !o.training;
     auto linear = [&](int64_t r0, int64_t r1) {
-      if (!pzw) return;
-      if (add_bias)
-        for (int64_t r = r0; r < r1; ++r) std::copy(bias.data<T>(), bias.data<T>() + O, pzw + r * O);
-      kernels::gemm<T>(false, true, r1 - r0, O, C, T(1), input.data<T>() + r0 * C, C, weight.data<T>(), C,
-                       add_bias ? T(1) : T(0), pzw + r0 * O, O);
+      if (pzw)
+        kernels::gemm<T>(false, true, r1 - r0, O, C, T(1), input.data<T>() + r0 * C, C, weight.data<T>(), C, T(0),
+                         pzw + r0 * O, O);
     };
     const T* pz = zz.data<T>();
     double *sc = scale.data<double>(), *sh = shift.data<double>();
@@ -182,7 +180,8 @@ Tensor LinearNormAct::forward(const Tensor& input, const Tensor& weight, const T
     } else {
       for (int64_t c = 0; c < O; ++c) {
         sc[c] = 1.0 / std::sqrt(static_cast<double>(running_var.data<T>()[c]) + o.eps);
-        sh[c] = -static_cast<double>(running_mean.data<T>()[c]) * sc[c];
+        const double b = has_bias ? static_cast<double>(bias.data<T>()[c]) : 0.0;
+        sh[c] = (b - static_cast<double>(running_mean.data<T>()[c])) * sc[c];
       }
     }
     std::vector<T> a, cc;
@@ -239,9 +238,10 @@ std::vector<Tensor> LinearNormAct::backward(const Tensor& g, Needs need) {
     Tensor dz = Tensor::empty(z.shape(), z.dtype());
     T* pd = dz.data<T>();
     const int64_t C = w.defined() ? w.size(1) : O;
-    const bool want_dx = w.defined() && need[0];
+    const bool want_dx = w.defined() && need[0], want_dw = w.defined() && need[1];
     if (want_dx) gx = Tensor::empty(x.shape(), x.dtype());
-    for_blocks(rows, [&](int64_t r0, int64_t r1, int64_t) {
+    const T* px = want_dw ? x.data<T>() : nullptr;
+    auto dz_block = [&](int64_t r0, int64_t r1) {
       for (int64_t r = r0; r < r1; ++r)
         dz_row(pz + r * O, pg + r * O, a.data(), cc.data(), scT.data(), shT.data(), k.data(), m1.data(), m2.data(),
                slope, pd + r * O, O);
@@ -249,7 +249,28 @@ std::vector<Tensor> LinearNormAct::backward(const Tensor& g, Needs need) {
       if (want_dx)
         kernels::gemm<T>(false, false, r1 - r0, C, O, T(1), pd + r0 * O, O, w.data<T>(), C, T(0),
                          gx.data<T>() + r0 * C, C);
-    });
+    };
+    // Long inputs: dW^T = X^T dZ is summed over each fixed group of rows right
+    // after the group's dZ blocks (serially, so the bits do not depend on the
+    // thread count), and the group partials are added in order.
+    const int64_t group_rows = kBlockRows * kGroupBlocks;
+    const int64_t groups = want_dw && rows >= 2 * group_rows ? (rows + group_rows - 1) / group_rows : 0;
+    std::vector<T> part(static_cast<size_t>(groups * C * O));
+    if (groups > 0) {
+      parallel_for(groups, 1, [&](int64_t g0, int64_t g1) {
+        for (int64_t gi = g0; gi < g1; ++gi) {
+          const int64_t s0 = gi * group_rows, s1 = std::min(rows, s0 + group_rows);
+          for (int64_t r0 = s0; r0 < s1; r0 += kBlockRows) {
+            const int64_t r1 = std::min(s1, r0 + kBlockRows);
+            dz_block(r0, r1);
+            kernels::gemm<T>(true, false, C, O, r1 - r0, T(1), px + r0 * C, C, pd + r0 * O, O,
+                             r0 == s0 ? T(0) : T(1), part.data() + gi * C * O, O);
+          }
+        }
+      });
+    } else {
+      for_blocks(rows, [&](int64_t r0, int64_t r1, int64_t) { dz_block(r0, r1); });
+    }
     if (has_bias && need[2]) {
       // Under batch statistics the bias cancels: its gradient is exactly zero.
       gb = Tensor::zeros(Shape{O}, z.dtype());
@@ -262,7 +283,17 @@ std::vector<Tensor> LinearNormAct::backward(const Tensor& g, Needs need) {
     }
     if (need[1]) {  // dW = dZ^T X
       gw = Tensor::empty(w.shape(), w.dtype());
-      kernels::gemm<T>(true, false, O, C, rows, T(1), pd, O, x.data<T>(), C, T(0), gw.data<T>(), C);
+      T* pw = gw.data<T>();
+      if (groups == 0) {
+        kernels::gemm<T>(true, false, O, C, rows, T(1), pd, O, px, C, T(0), pw, C);
+        return;
+      }
+      for (int64_t o2 = 0; o2 < O; ++o2)
+        for (int64_t c = 0; c < C; ++c) {
+          T acc = 0;
+          for (int64_t gi = 0; gi < groups; ++gi) acc += part[(gi * C + c) * O + o2];
+          pw[o2 * C + c] = acc;
+        }
     }
   });
   return {gx, gw, gb, ggamma, gbeta};

@@ -37,7 +37,7 @@ struct LinearNormAct {
   Tensor running_mean, running_var;  // updated in place in training
   bool keep = true;                  // save for backward (false under no-grad)
   // saved
-  Tensor x, w, gamma, beta, z;       // z = x W^T (without bias when training)
+  Tensor x, w, gamma, beta, z;       // z = x W^T (never the bias: it is in the shift)
   Tensor scale, shift;               // (O) double: xhat = z * scale + shift
   bool has_bias = false;
   Tensor forward(const Tensor& input, const Tensor& weight, const Tensor& bias, const Tensor& bn_weight,

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 
+#include "geograd/autograd/grad_mode.h"
+#include "geograd/core/parallel.h"
 #include "geograd/nn/linear.h"
 #include "geograd/nn/norm.h"
 #include "geograd/ops/fused_linear_norm.h"
 #include "geograd/ops/index.h"
+#include "geograd/ops/reduce.h"
 #include "geograd/ops/shape.h"
 
 namespace geograd::models::pointnet {
@@ -65,6 +68,25 @@ Tensor run_mlp(const nn::MLP& mlp, const Tensor& x, size_t begin) {
     }
   }
   return h;
+}
+
+Tensor mlp_max_over_points(const nn::MLP& mlp, const Tensor& x) {
+  GEOGRAD_CHECK_SHAPE(x.dim() == 3, "mlp_max_over_points: points must be (B, N, C), got ", x.shape().str());
+  // About kChunkRows rows per chunk (a (2048, 1024) float activation is 8 MB).
+  constexpr int64_t kChunkRows = 2048;
+  const int64_t B = x.size(0), per = std::max<int64_t>(1, kChunkRows / std::max<int64_t>(1, x.size(1)));
+  if (mlp.is_training() || grad_enabled() || B <= per) return max(run_mlp(mlp, x), {1});
+  const int64_t chunks = (B + per - 1) / per;
+  auto run = [&](int64_t c) { return max(run_mlp(mlp, slice(x, 0, c * per, std::min(B, (c + 1) * per))), {1}); };
+  std::vector<Tensor> parts(static_cast<size_t>(chunks));
+  parts[0] = run(0);  // on this thread first, so a bad input throws here and not inside a parallel region
+  // Threads take whole chunks: one parallel region instead of several per chunk
+  // (whose barriers cost a time slice each when the machine is busy).
+  parallel_for(chunks - 1, 1, [&](int64_t c0, int64_t c1) {
+    const NoGradGuard guard;  // grad mode is per thread
+    for (int64_t c = c0 + 1; c < c1 + 1; ++c) parts[static_cast<size_t>(c)] = run(c);
+  });
+  return concat(parts, 0);
 }
 
 Tensor gather_points(const Tensor& x, const Tensor& idx, const char* who) {

@@ -49,7 +49,7 @@ Tensor PointNetClassifier::forward(const PointBatch& batch) {
   Tensor h = run_mlp(*mlp1_, transformed_input(input_tnet_, batch, input_transform));  // (B, N, 64)
   aux_ = feature_transform = Tensor();
   if (feature_tnet_) h = feature_transformed(feature_tnet_, h, config_.regularizer_weight, feature_transform, aux_);
-  return run_mlp(*head_, max(run_mlp(*mlp2_, h), {1}));
+  return run_mlp(*head_, mlp_max_over_points(*mlp2_, h));
 }
 
 PointNetSegmenter::PointNetSegmenter(const PointModelConfig& config, const PointNetOptions& options)

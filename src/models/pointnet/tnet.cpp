@@ -34,7 +34,7 @@ TNet::TNet(int64_t k, const TNetOptions& options) : k(k) {
 Tensor TNet::forward(const Tensor& x) {
   GEOGRAD_CHECK_SHAPE(x.dim() == 3 && x.size(2) == k, "TNet(", k, "): input must be (B, N, ", k, "), got ",
                       x.shape().str());
-  const Tensor global = max(run_mlp(*mlp, x), {1});  // (B, C)
+  const Tensor global = mlp_max_over_points(*mlp, x);  // (B, C)
   return reshape(out->forward(run_mlp(*fc, global)), {x.size(0), k, k});
 }
 

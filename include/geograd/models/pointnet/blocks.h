@@ -31,6 +31,10 @@ std::shared_ptr<nn::MLP> fc_head(const std::vector<int64_t>& widths, double drop
 // x: (..., in) -> (..., out).
 Tensor run_mlp(const nn::MLP& mlp, const Tensor& x, size_t begin = 0);
 
+// x: (B, N, in) -> (B, out): the max over points of run_mlp(mlp, x). In eval every
+// cloud is independent, so the clouds run a few at a time and the widest
+// (points, out) activations stay in cache instead of going through memory.
+Tensor mlp_max_over_points(const nn::MLP& mlp, const Tensor& x);
 // x: (B, N, C), idx: int32 (B, ...) with entries in [0, N) -> (B, ..., C):
 // out[b, i..] = x[b, idx[b, i..]]. Differentiable in x (an index_select).
 Tensor gather_points(const Tensor& x, const Tensor& idx, const char* who);
