@@ -4,7 +4,6 @@
 #include <filesystem>
 
 #include "geograd/core/error.h"
-#include "geograd/core/parallel.h"
 #include "geograd/models/meshcnn/evaluate.h"
 
 namespace geograd::models::meshcnn {
@@ -14,27 +13,11 @@ namespace fs = std::filesystem;
 std::vector<Classification> classify(MeshModel& model, const std::vector<std::string>& paths, int batch_size) {
   const NetConfig& c = model.net->config();
   GEOGRAD_CHECK(c.task == TaskKind::Classification, "this model segments meshes; use `geograd segment`");
-  std::vector<MeshInput> inputs(paths.size());
-  std::vector<std::string> errors(paths.size());
-  parallel_for(static_cast<int64_t>(paths.size()), 1, [&](int64_t b, int64_t e) {
-    for (int64_t i = b; i < e; ++i) try {
-        inputs[i] = prepare_input(paths[i], c, model.stats);
-      } catch (const std::exception& ex) {
-        errors[i] = ex.what();
-      }
-  });
-  for (const std::string& err : errors) GEOGRAD_CHECK(err.empty(), err);
+  const std::vector<MeshInput> inputs =
+      load_all<MeshInput>(paths, [&](const std::string& path) { return prepare_input(path, c, model.stats); });
   std::vector<const MeshInput*> ptrs;
   for (const MeshInput& in : inputs) ptrs.push_back(&in);
-  const Tensor probs = predict(*model.net, ptrs, batch_size);
-  std::vector<Classification> out(paths.size());
-  for (size_t i = 0; i < paths.size(); ++i) {
-    const float* p = probs.data<float>() + i * c.nclasses;
-    out[i].path = paths[i];
-    out[i].probabilities.assign(p, p + c.nclasses);
-    out[i].label = static_cast<int32_t>(std::max_element(p, p + c.nclasses) - p);
-  }
-  return out;
+  return classifications(paths, predict(*model.net, ptrs, batch_size));
 }
 
 Segmentation segment(MeshModel& model, const std::string& path) {

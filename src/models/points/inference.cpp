@@ -1,10 +1,8 @@
 #include "geograd/models/points/inference.h"
 
-#include <algorithm>
 #include <filesystem>
 
 #include "geograd/core/error.h"
-#include "geograd/core/parallel.h"
 #include "geograd/io/point_io.h"
 #include "geograd/models/points/data.h"
 #include "geograd/models/points/evaluate.h"
@@ -28,29 +26,12 @@ std::vector<CloudClassification> classify_files(PointModel& model, const std::ve
                                                 int batch_size) {
   const PointModelConfig& c = model.config;
   GEOGRAD_CHECK(c.task == "cls", "this model segments point clouds; use `geograd segment`");
-  const int64_t n = static_cast<int64_t>(paths.size());
-  std::vector<PointExample> clouds(n);
-  std::vector<std::string> errors(n);
   const CloudOptions o = options_of(model);
-  parallel_for(n, 1, [&](int64_t b, int64_t e) {
-    for (int64_t i = b; i < e; ++i) try {
-        clouds[i] = load_cloud(paths[i], o);
-      } catch (const std::exception& ex) {
-        errors[i] = ex.what();
-      }
-  });
-  for (const std::string& err : errors) GEOGRAD_CHECK_AS(IoError, err.empty(), err);
+  const std::vector<PointExample> clouds =
+      load_all<PointExample>(paths, [&](const std::string& path) { return load_cloud(path, o); });
   std::vector<const PointExample*> ptrs;
   for (const PointExample& ex : clouds) ptrs.push_back(&ex);
-  const Tensor probs = predict(*model.net, ptrs, c, batch_size);
-  std::vector<CloudClassification> out(n);
-  for (int64_t i = 0; i < n; ++i) {
-    const float* p = probs.data<float>() + i * c.num_classes;
-    out[i].path = paths[i];
-    out[i].probabilities.assign(p, p + c.num_classes);
-    out[i].label = static_cast<int32_t>(std::max_element(p, p + c.num_classes) - p);
-  }
-  return out;
+  return classifications(paths, predict(*model.net, ptrs, c, batch_size));
 }
 
 CloudSegmentation segment_file(PointModel& model, const std::string& path) {

@@ -5,15 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "geograd/models/classification.h"
 #include "geograd/models/meshcnn/model_file.h"
 
 namespace geograd::models::meshcnn {
 
-struct Classification {
-  std::string path;
-  int32_t label = 0;               // argmax
-  std::vector<float> probabilities;  // one per class
-};
+using models::Classification;
 std::vector<Classification> classify(MeshModel& model, const std::vector<std::string>& paths, int batch_size = 16);
 
 struct Segmentation {

@@ -5,15 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "geograd/models/classification.h"
 #include "geograd/models/points/model_file.h"
 
 namespace geograd::models::points {
 
-struct CloudClassification {
-  std::string path;
-  int32_t label = 0;                 // argmax
-  std::vector<float> probabilities;  // one per class
-};
+using CloudClassification = models::Classification;
 std::vector<CloudClassification> classify_files(PointModel& model, const std::vector<std::string>& paths,
                                                 int batch_size = 16);
 

@@ -1,0 +1,42 @@
+#pragma once
+// What classifying files means for every model family: load each input (in
+// parallel, the first failure rethrown naming its file), then one result per file
+// from the network's (n, classes) probabilities.
+#include <cstdint>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "geograd/core/error.h"
+#include "geograd/core/parallel.h"
+#include "geograd/tensor/tensor.h"
+
+namespace geograd::models {
+
+struct Classification {
+  std::string path;
+  int32_t label = 0;                 // argmax
+  std::vector<float> probabilities;  // one per class
+};
+
+// load(path) -> T for every path, on all threads; a failure becomes an IoError
+// with the loader's message (which names the file).
+template <class T, class Load>
+std::vector<T> load_all(const std::vector<std::string>& paths, const Load& load) {
+  std::vector<T> out(paths.size());
+  std::vector<std::string> errors(paths.size());
+  parallel_for(static_cast<int64_t>(paths.size()), 1, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) try {
+        out[i] = load(paths[i]);
+      } catch (const std::exception& ex) {
+        errors[i] = ex.what();
+      }
+  });
+  for (const std::string& err : errors) GEOGRAD_CHECK_AS(IoError, err.empty(), err);
+  return out;
+}
+
+// probs: (paths.size(), classes) float32.
+std::vector<Classification> classifications(const std::vector<std::string>& paths, const Tensor& probs);
+
+}  // namespace geograd::models
