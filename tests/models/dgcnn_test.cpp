@@ -20,12 +20,15 @@
 #include "geograd/points/knn.h"
 #include "geograd/ops/reduce.h"
 #include "geograd/ops/shape.h"
+#include "models/points_test_data.h"
 
 using namespace geograd;
 using namespace geograd::models;
 namespace mp = geograd::models::points;
 using dgcnn::DgcnnClassifier;
 using dgcnn::DgcnnSegmenter;
+
+using geograd::testing::max_abs_diff;
 
 namespace {
 
@@ -46,14 +49,6 @@ mp::PointBatch cloud(int64_t B, int64_t N, DType dt = DType::F32) {
 
 // Row b of a (B, ...) tensor as a (1, ...) tensor.
 Tensor sample(const Tensor& t, int64_t b) { return slice(t, 0, b, b + 1); }
-
-double max_abs_diff(const Tensor& a, const Tensor& b) {
-  const auto u = a.to(DType::F64).to_vector<double>(), v = b.to(DType::F64).to_vector<double>();
-  EXPECT_EQ(u.size(), v.size());
-  double d = 0;
-  for (size_t i = 0; i < u.size(); ++i) d = std::max(d, std::abs(u[i] - v[i]));
-  return d;
-}
 
 // Every parameter gets a finite, nonzero gradient, except those named in
 // `exactly_zero`: a bias right before a training-mode BatchNorm cancels in the

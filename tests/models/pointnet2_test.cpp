@@ -15,21 +15,18 @@
 #include "geograd/ops/shape.h"
 #include "geograd/optim/adam.h"
 #include "geograd/points/sampling.h"
+#include "models/points_test_data.h"
 
 using namespace geograd;
 using namespace geograd::models::pointnet;
 using geograd::models::points::PointBatch;
 using geograd::models::points::PointModelConfig;
 
-namespace {
+using geograd::testing::random_batch;
 
-double max_abs_diff(const Tensor& a, const Tensor& b) {
-  EXPECT_EQ(a.shape(), b.shape());
-  const auto x = a.to(DType::F64).to_vector<double>(), y = b.to(DType::F64).to_vector<double>();
-  double d = 0;
-  for (size_t i = 0; i < x.size(); ++i) d = std::max(d, std::abs(x[i] - y[i]));
-  return d;
-}
+using geograd::testing::max_abs_diff;
+
+namespace {
 
 PointModelConfig config(const std::string& arch, int classes, int num_points) {
   PointModelConfig c;
@@ -37,13 +34,6 @@ PointModelConfig config(const std::string& arch, int classes, int num_points) {
   c.num_classes = classes;
   c.num_points = num_points;
   return c;
-}
-
-PointBatch random_batch(int64_t B, int64_t N, uint64_t seed) {
-  manual_seed(seed);
-  PointBatch b;
-  b.xyz = Tensor::uniform(Shape{B, N, 3}, -1, 1);
-  return b;
 }
 
 }  // namespace

@@ -14,9 +14,12 @@
 #include "geograd/ops/loss.h"
 #include "geograd/ops/shape.h"
 #include "geograd/optim/adam.h"
+#include "models/points_test_data.h"
 
 using namespace geograd;
 using namespace geograd::models::pointnet;
+
+using geograd::testing::random_batch;
 
 namespace {
 
@@ -25,13 +28,6 @@ PointModelConfig cls_config(int classes) {
   c.architecture = "pointnet";
   c.num_classes = classes;
   return c;
-}
-
-PointBatch random_batch(int64_t B, int64_t N, uint64_t seed) {
-  manual_seed(seed);
-  PointBatch b;
-  b.xyz = Tensor::uniform(Shape{B, N, 3}, -1, 1);
-  return b;
 }
 
 std::vector<double> values(const Tensor& t) { return t.to(DType::F64).to_vector<double>(); }

@@ -3,6 +3,9 @@
 // written as .xyz files, and a tiny network (per-point Linear + ReLU, max over
 // the points, Linear; for seg the global feature is added back to each point)
 // standing in for DGCNN / PointNet in tests of data, training and checkpoints.
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +18,23 @@
 #include "geograd/ops/ops.h"
 
 namespace geograd::testing {
+
+// A batch of B clouds of N points uniform in [-1, 1]^3, drawn after manual_seed(seed).
+inline models::points::PointBatch random_batch(int64_t B, int64_t N, uint64_t seed) {
+  manual_seed(seed);
+  models::points::PointBatch b;
+  b.xyz = Tensor::uniform(Shape{B, N, 3}, -1, 1);
+  return b;
+}
+
+// Largest absolute difference of two tensors of the same shape, in float64.
+inline double max_abs_diff(const Tensor& a, const Tensor& b) {
+  EXPECT_EQ(a.shape(), b.shape());
+  const auto x = a.to(DType::F64).to_vector<double>(), y = b.to(DType::F64).to_vector<double>();
+  double d = 0;
+  for (size_t i = 0; i < x.size(); ++i) d = std::max(d, std::abs(x[i] - y[i]));
+  return d;
+}
 
 inline void write_xyz(const std::string& path, const std::vector<float>& xyz) {
   std::ofstream out(path);

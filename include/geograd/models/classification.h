@@ -4,6 +4,7 @@
 // from the network's (n, classes) probabilities.
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,13 @@ std::vector<T> load_all(const std::vector<std::string>& paths, const Load& load)
   for (const std::string& err : errors) GEOGRAD_CHECK_AS(IoError, err.empty(), err);
   return out;
 }
+
+// The inputs as a list of files: files as given, directories walked recursively
+// for the files `wanted` accepts (sorted within each directory). A missing input or
+// a directory without such files is an IoError; `kinds` names them in the message
+// (e.g. "mesh files (.obj .off .ply .stl)").
+std::vector<std::string> collect_files(const std::vector<std::string>& inputs,
+                                       const std::function<bool(const std::string&)>& wanted, const std::string& kinds);
 
 // probs: (paths.size(), classes) float32.
 std::vector<Classification> classifications(const std::vector<std::string>& paths, const Tensor& probs);

@@ -42,26 +42,12 @@ Segmentation segment(MeshModel& model, const std::string& path) {
 }
 
 std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inputs) {
-  auto is_mesh = [](const fs::path& p) {
-    std::string ext = p.extension().string();
+  auto is_mesh = [](const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
     return ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
   };
-  std::vector<std::string> out;
-  for (const std::string& in : inputs) {
-    GEOGRAD_CHECK_AS(IoError, fs::exists(in), in, ": no such file or directory");
-    if (!fs::is_directory(in)) {
-      out.push_back(in);
-      continue;
-    }
-    std::vector<std::string> found;
-    for (const auto& entry : fs::recursive_directory_iterator(in))
-      if (entry.is_regular_file() && is_mesh(entry.path())) found.push_back(entry.path().string());
-    GEOGRAD_CHECK_AS(IoError, !found.empty(), in, ": no mesh files (.obj .off .ply .stl) in this directory");
-    std::sort(found.begin(), found.end());
-    out.insert(out.end(), found.begin(), found.end());
-  }
-  return out;
+  return collect_files(inputs, is_mesh, "mesh files (.obj .off .ply .stl)");
 }
 
 }  // namespace geograd::models::meshcnn

@@ -50,23 +50,7 @@ CloudSegmentation segment_file(PointModel& model, const std::string& path) {
 }
 
 std::vector<std::string> collect_point_files(const std::vector<std::string>& inputs) {
-  std::vector<std::string> out;
-  for (const std::string& in : inputs) {
-    GEOGRAD_CHECK_AS(IoError, fs::exists(in), in, ": no such file or directory");
-    if (!fs::is_directory(in)) {
-      out.push_back(in);
-      continue;
-    }
-    std::vector<std::string> found;
-    for (const auto& entry : fs::recursive_directory_iterator(in))
-      if (entry.is_regular_file() && io::is_point_cloud_file(entry.path().string()))
-        found.push_back(entry.path().string());
-    GEOGRAD_CHECK_AS(IoError, !found.empty(), in,
-                     ": no point-cloud or mesh files (.ply .xyz .txt .pts .obj .off .stl) in this directory");
-    std::sort(found.begin(), found.end());
-    out.insert(out.end(), found.begin(), found.end());
-  }
-  return out;
+  return collect_files(inputs, io::is_point_cloud_file, "point-cloud or mesh files (.ply .xyz .txt .pts .obj .off .stl)");
 }
 
 }  // namespace geograd::models::points
