@@ -41,6 +41,8 @@ else()
   list(FILTER GEOGRAD_SOURCES EXCLUDE REGEX "gemm_bf16_amx\\.cpp$")
   set_source_files_properties(src/tensor/gemm_bf16.cpp PROPERTIES COMPILE_DEFINITIONS GEOGRAD_NO_AMX)
 endif()
+# The register-tiled neighbour GEMMs: acc += a * b must become one fused multiply-add.
+set_source_files_properties(src/tensor/gemm_rows.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 add_library(geograd_core STATIC ${GEOGRAD_SOURCES})
 add_library(geograd::core ALIAS geograd_core)
 set_target_properties(geograd_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)

@@ -4,18 +4,19 @@
 #include <cstring>
 
 #include "geograd/core/parallel.h"
+#include "geograd/tensor/gemm_rows.h"
 #include "geograd/tensor/kernels.h"
 #include "index_util.h"
 
 namespace geograd::ops {
 
 namespace {
-// Rows per block: a block of `width` columns takes about 512 KiB (inside L2 with
-// the packed GEMM panels; large enough that the per-call packing of the weight
-// and the dW partial's read-modify-write stay small), between 32 and 1024 rows.
-int64_t block_rows(int64_t width, size_t esize) {
-  return std::clamp<int64_t>((int64_t{512} << 10) / std::max<int64_t>(1, width * static_cast<int64_t>(esize)), 32, 1024);
-}
+// Output rows per forward block and per input-gradient block: a multiple of the
+// kernel's 6-row tile, small enough for the row pointers and sums to sit in L1.
+constexpr int64_t kBlockRows = 120;
+// Weight-gradient terms per partial sum. Fixed (not per thread), so the bits do
+// not depend on the thread count; grows for huge inputs to bound the partials.
+int64_t weight_chunk_rows(int64_t M) { return std::max<int64_t>(2048, (M + 63) / 64); }
 
 // A per-thread buffer that only grows: no allocation per block or per call.
 template <class T>
@@ -26,6 +27,83 @@ T* scratch(size_t n) {
 }
 
 std::string str(const Tensor& t) { return t.defined() ? t.shape().str() : "undefined"; }
+
+// dX[n] = sum_k G[n, k, :] W_k with G[n, k, :] the sum of g[m] over the entries
+// nbr[m, k] == n (ascending m): a row of gemm_rows whose segment k points into g
+// when one entry reads (n, k) -- the usual case -- or at a sum when several do.
+template <class T>
+Tensor input_gradient(const int32_t* pn, const T* pg, const T* pw, int64_t N, int64_t C, int64_t M, int64_t K,
+                      int64_t Cout) {
+  const int64_t KC = K * C;
+  // wk: (K*Cout, C), row k*Cout + o is W_k's row o.
+  std::vector<T> wk(static_cast<size_t>(K * Cout * C));
+  for (int64_t k = 0; k < K; ++k)
+    for (int64_t o = 0; o < Cout; ++o) std::copy(pw + o * KC + k * C, pw + o * KC + (k + 1) * C, &wk[(k * Cout + o) * C]);
+  const auto wkb = kernels::pack_b(wk.data(), C, false, K * Cout, C);
+  // Per (k, n), the entries m with nbr[m, k] == n as a list in ascending m:
+  // head[k*N + n] is the first m (-1: none), next[k*M + m] the one after it.
+  std::vector<int32_t> head(static_cast<size_t>(K * N), -1), next(static_cast<size_t>(K * M));
+  parallel_for(K, 1, [&](int64_t k0, int64_t k1) {  // each k owns its lists: no sharing
+    for (int64_t k = k0; k < k1; ++k)
+      for (int64_t m = M - 1; m >= 0; --m)
+        if (const int32_t n = pn[m * K + k]; n >= 0) {
+          int32_t& h = head[k * N + n];
+          next[k * M + m] = h;
+          h = static_cast<int32_t>(m);
+        }
+  });
+  Tensor gx = Tensor::empty(Shape{N, C}, dtype_of<T>::value);
+  T* pgx = gx.data<T>();
+  parallel_for((N + kBlockRows - 1) / kBlockRows, 1, [&](int64_t b0, int64_t b1) {
+    const T** rows = scratch<const T*>(static_cast<size_t>(kBlockRows * K));
+    T* sums = scratch<T>(static_cast<size_t>(kBlockRows * K * Cout));
+    for (int64_t blk = b0; blk < b1; ++blk) {
+      const int64_t n0 = blk * kBlockRows, n = std::min(N, n0 + kBlockRows) - n0;
+      for (int64_t r = 0; r < n; ++r)
+        for (int64_t k = 0; k < K; ++k) {
+          const int64_t i = r * K + k;
+          int32_t m = head[k * N + n0 + r];
+          if (m < 0 || next[k * M + m] < 0) {  // none or one entry: no sum to form
+            rows[i] = m < 0 ? nullptr : pg + int64_t{m} * Cout;
+            continue;
+          }
+          T* sum = sums + i * Cout;
+          std::copy(pg + int64_t{m} * Cout, pg + int64_t{m + 1} * Cout, sum);
+          while ((m = next[k * M + m]) >= 0)
+            for (int64_t o = 0; o < Cout; ++o) sum[o] += pg[int64_t{m} * Cout + o];
+          rows[i] = sum;
+        }
+      kernels::gemm_rows<T>(n, K, Cout, rows, wkb, T(0), nullptr, pgx + n0 * C, C);
+    }
+  });
+  return gx;
+}
+
+// dW[:, k*C : (k+1)*C] = sum_m g[m]^T x[nbr[m, k]]: gemm_outer_sum over fixed
+// chunks of m, the per-chunk partials summed in chunk order.
+template <class T>
+Tensor weight_gradient(const int32_t* pn, const T* pg, const T* px, int64_t C, int64_t M, int64_t K, int64_t Cout) {
+  const int64_t KC = K * C, rows_per = weight_chunk_rows(M), chunks = std::max<int64_t>(1, (M + rows_per - 1) / rows_per);
+  Tensor partial = Tensor::zeros(Shape{chunks, Cout, KC}, dtype_of<T>::value);
+  parallel_for(chunks, 1, [&](int64_t c0, int64_t c1) {
+    const T** rows = scratch<const T*>(static_cast<size_t>(rows_per * K));
+    for (int64_t c = c0; c < c1; ++c) {
+      const int64_t m0 = c * rows_per, n = std::min(M, m0 + rows_per) - m0;
+      for (int64_t e = 0; e < n * K; ++e) {
+        const int32_t src = pn[m0 * K + e];
+        rows[e] = src < 0 ? nullptr : px + int64_t{src} * C;
+      }
+      kernels::gemm_outer_sum<T>(n, Cout, K, C, pg + m0 * Cout, Cout, rows, partial.data<T>() + c * Cout * KC, KC);
+    }
+  });
+  if (chunks == 1) return partial.view_as_shape({Cout, KC});
+  Tensor gw = Tensor::zeros(Shape{Cout, KC}, dtype_of<T>::value);
+  T* pgw = gw.data<T>();
+  const T* pp = partial.data<T>();
+  for (int64_t c = 0; c < chunks; ++c)
+    for (int64_t i = 0; i < Cout * KC; ++i) pgw[i] += pp[c * Cout * KC + i];
+  return gw;
+}
 }  // namespace
 
 Tensor GatherLinear::forward(const Tensor& input, const Tensor& neighbours, const Tensor& weight, const Tensor& bias) {
@@ -42,33 +120,28 @@ Tensor GatherLinear::forward(const Tensor& input, const Tensor& neighbours, cons
   has_bias = bias.defined();
   GEOGRAD_CHECK_SHAPE(!has_bias || (bias.dim() == 1 && bias.size(0) == Cout && bias.dtype() == input.dtype()),
                       "gather_linear: bias ", str(bias), " must be (", Cout, ") ", dtype_name(input.dtype()));
+  GEOGRAD_CHECK_SHAPE(N * K < (int64_t{1} << 31) && M * K < (int64_t{1} << 31), "gather_linear: ", M, " x ", K,
+                      " neighbours of ", N, " rows: too many for the backward's int32 reverse lists");
   detail::check_indices(neighbours, N, "gather_linear (nbr: rows of x " + input.shape().str() + ")", true);
   x = input, nbr = neighbours, w = weight;
 
   Tensor out = Tensor::empty(Shape{M, Cout}, x.dtype());
   dispatch_floating(x.dtype(), name, [&](auto zero) {
     using T = decltype(zero);
-    const T *px = x.data<T>(), *pw = w.data<T>(), *pb = has_bias ? bias.data<T>() : nullptr;
+    const T *px = x.data<T>(), *pb = has_bias ? bias.data<T>() : nullptr;
     const int32_t* pn = nbr.data<int32_t>();
     T* po = out.data<T>();
-    const int64_t R = block_rows(KC, sizeof(T)), blocks = (M + R - 1) / R;
+    const auto wt = kernels::pack_b(w.data<T>(), KC, true, KC, Cout);  // W^T, (K*C, Cout)
+    const int64_t blocks = (M + kBlockRows - 1) / kBlockRows;
     parallel_for(blocks, 1, [&](int64_t b0, int64_t b1) {
-      T* buf = scratch<T>(static_cast<size_t>(R * KC));
+      const T** rows = scratch<const T*>(static_cast<size_t>(kBlockRows * K));
       for (int64_t blk = b0; blk < b1; ++blk) {
-        const int64_t m0 = blk * R, rows = std::min(M, m0 + R) - m0;
-        for (int64_t r = 0; r < rows; ++r)
-          for (int64_t k = 0; k < K; ++k) {
-            const int32_t src = pn[(m0 + r) * K + k];
-            T* dst = buf + r * KC + k * C;
-            if (src < 0) std::fill(dst, dst + C, T(0));
-            else std::copy(px + src * C, px + (src + 1) * C, dst);
-          }
-        T beta = T(0);
-        if (pb) {
-          for (int64_t r = 0; r < rows; ++r) std::copy(pb, pb + Cout, po + (m0 + r) * Cout);
-          beta = T(1);
+        const int64_t m0 = blk * kBlockRows, n = std::min(M, m0 + kBlockRows) - m0;
+        for (int64_t e = 0; e < n * K; ++e) {
+          const int32_t src = pn[m0 * K + e];
+          rows[e] = src < 0 ? nullptr : px + int64_t{src} * C;
         }
-        kernels::gemm<T>(false, true, rows, Cout, KC, T(1), buf, KC, pw, KC, beta, po + m0 * Cout, Cout);
+        kernels::gemm_rows<T>(n, K, C, rows, wt, T(0), pb, po + m0 * Cout, Cout);
       }
     });
   });
@@ -76,87 +149,15 @@ Tensor GatherLinear::forward(const Tensor& input, const Tensor& neighbours, cons
 }
 
 std::vector<Tensor> GatherLinear::backward(const Tensor& g, Needs need) {
-  const int64_t N = x.size(0), C = x.size(1), M = nbr.size(0), K = nbr.size(1), KC = K * C, Cout = w.size(0);
-  const int64_t KO = K * Cout;
+  const int64_t N = x.size(0), C = x.size(1), M = nbr.size(0), K = nbr.size(1), Cout = w.size(0);
   Tensor gx, gw, gb;
   if (has_bias && need[3]) gb = kernels::sum_to(g, Shape{Cout});
-  if (!need[0] && !need[2]) return {gx, Tensor(), gw, gb};
-
-  // Entry (m, k) reads row n = nbr[m, k] through weight slice k: its bucket is
-  // key n * K + k (-1 for a -1 neighbour). Entries are numbered e = k * M + m, so
-  // within a bucket ascending e is ascending m, and m = e - k * M needs no division.
-  // Serial: a parallel region costs more than this loop when a core is busy elsewhere.
   const int32_t* pn = nbr.data<int32_t>();
-  std::vector<int64_t> keys(static_cast<size_t>(M * K));
-  for (int64_t m = 0; m < M; ++m)
-    for (int64_t k = 0; k < K; ++k) keys[k * M + m] = pn[m * K + k] < 0 ? -1 : int64_t{pn[m * K + k]} * K + k;
   dispatch_floating(x.dtype(), name, [&](auto zero) {
     using T = decltype(zero);
     const T *pg = g.data<T>(), *px = x.data<T>(), *pw = w.data<T>();
-    // wr (K*Cout, C): row k*Cout + o is W_k's row o, so dX = G wr is one GEMM.
-    Tensor wr;
-    if (need[0]) {
-      gx = Tensor::empty(x.shape(), x.dtype());
-      wr = Tensor::empty(Shape{KO, C}, x.dtype());
-      T* p = wr.data<T>();
-      for (int64_t k = 0; k < K; ++k)
-        for (int64_t o = 0; o < Cout; ++o) std::copy(pw + o * KC + k * C, pw + o * KC + (k + 1) * C, p + (k * Cout + o) * C);
-    }
-    const int64_t R = block_rows(KO, sizeof(T)), blocks = (N + R - 1) / R;
-    const int64_t chunks = std::min<int64_t>(num_threads(), blocks);
-    Tensor partial = need[2] ? Tensor::zeros(Shape{chunks, C, KO}, x.dtype()) : Tensor();
-    parallel_for(chunks, 1, [&](int64_t c0, int64_t c1) {
-      for (int64_t c = c0; c < c1; ++c) {
-        const int64_t blk0 = blocks * c / chunks, blk1 = blocks * (c + 1) / chunks;
-        // This chunk's buckets [lo, hi), built by the thread that uses them: bucket
-        // key - lo lists the entries of key in ascending e (so ascending m).
-        const int64_t lo = blk0 * R * K, hi = std::min(N, blk1 * R) * K;
-        const auto rev = detail::ReverseIndex::build_keyed(M * K, hi - lo, [&](int64_t e) {
-          return keys[e] >= lo && keys[e] < hi ? keys[e] - lo : int64_t{-1};
-        });
-        for (int64_t blk = blk0; blk < blk1; ++blk) {
-          const int64_t n0 = blk * R, rows = std::min(N, n0 + R) - n0;
-          if (rev.offsets[n0 * K - lo] == rev.offsets[(n0 + rows) * K - lo]) {  // no entry reads these rows
-            if (need[0]) std::fill(gx.data<T>() + n0 * C, gx.data<T>() + (n0 + rows) * C, T(0));
-            continue;
-          }
-          T* G = scratch<T>(static_cast<size_t>(R * KO));
-          for (int64_t r = 0; r < rows; ++r)
-            for (int64_t k = 0; k < K; ++k) {
-              const int64_t key = (n0 + r) * K + k - lo;
-              T* dst = G + (r * K + k) * Cout;
-              const int64_t j0 = rev.offsets[key], j1 = rev.offsets[key + 1];
-              if (j0 == j1) {
-                std::fill(dst, dst + Cout, T(0));
-                continue;
-              }
-              const int64_t first_e = k * M;  // entry e is row e - k * M of g
-              const T* first = pg + (rev.positions[j0] - first_e) * Cout;
-              std::copy(first, first + Cout, dst);
-              for (int64_t j = j0 + 1; j < j1; ++j) {
-                const T* src = pg + (rev.positions[j] - first_e) * Cout;
-                for (int64_t o = 0; o < Cout; ++o) dst[o] += src[o];
-              }
-            }
-          if (need[0])
-            kernels::gemm<T>(false, false, rows, C, KO, T(1), G, KO, wr.data<T>(), C, T(0), gx.data<T>() + n0 * C, C);
-          if (need[2])  // as (C, K*Cout) = X^T G: measured faster with Eigen than G^T X
-            kernels::gemm<T>(true, false, C, KO, rows, T(1), px + n0 * C, C, G, KO, T(1),
-                             partial.data<T>() + c * C * KO, KO);
-        }
-      }
-    });
-    if (need[2]) {  // sum the partials in chunk order, then back to (Cout, K*C)
-      gw = Tensor::zeros(w.shape(), w.dtype());
-      T* pgw = gw.data<T>();
-      const T* pp = partial.data<T>();
-      for (int64_t c = 0; c < chunks; ++c)
-        for (int64_t i = 0; i < C; ++i) {
-          const T* src = pp + (c * C + i) * KO;  // src[k * Cout + o] is dW[o, k * C + i]
-          for (int64_t k = 0; k < K; ++k)
-            for (int64_t o = 0; o < Cout; ++o) pgw[o * KC + k * C + i] += src[k * Cout + o];
-        }
-    }
+    if (need[0]) gx = input_gradient<T>(pn, pg, pw, N, C, M, K, Cout);
+    if (need[2]) gw = weight_gradient<T>(pn, pg, px, C, M, K, Cout);
   });
   return {gx, Tensor(), gw, gb};
 }

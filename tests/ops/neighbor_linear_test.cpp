@@ -65,8 +65,12 @@ bool bitwise_equal(const Tensor& a, const Tensor& b) { return std::memcmp(a.raw_
 }  // namespace
 
 TEST(GatherLinear, EqualsIndexSelectReshapeLinear) {
+  // Odd widths (partial SIMD vectors), then whole and partial 64-column panels;
+  // M > 2048: the weight gradient sums two chunks.
+  for (auto [C, Cout] : {std::pair<int64_t, int64_t>{5, 7}, {64, 80}})
   for (DType dt : {DType::F64, DType::F32}) {
-    Problem p = make_problem(2500, 3000, 4, 5, 7, dt);  // 3 row blocks each way
+    SCOPED_TRACE(testing::Message() << "C " << C << " Cout " << Cout << " " << dtype_name(dt));
+    Problem p = make_problem(2500, 3000, 4, C, Cout, dt);
     const Result f = fused_run(p);
     const Result u = run(p, unfused);
     const double tol = dt == DType::F64 ? 1e-11 : 1e-3;
@@ -97,10 +101,9 @@ TEST(GatherLinear, DeterministicAndBlockedIndependentlyOfThreads) {
   set_num_threads(saved);
   for (auto [x, y] : {std::pair{a.y, b.y}, {a.gx, b.gx}, {a.gw, b.gw}, {a.gb, b.gb}})
     EXPECT_TRUE(bitwise_equal(x, y)) << "same thread count must give the same bits";
-  // Forward and dX run one GEMM per fixed block of rows; dW sums per-thread partials.
-  EXPECT_TRUE(bitwise_equal(a.y, c.y));
-  EXPECT_TRUE(bitwise_equal(a.gx, c.gx));
-  expect_near(a.gw, c.gw, 1e-2);
+  // Fixed row blocks, fixed weight-gradient chunks summed in order: the same bits on any thread count.
+  for (auto [x, y] : {std::pair{a.y, c.y}, {a.gx, c.gx}, {a.gw, c.gw}, {a.gb, c.gb}})
+    EXPECT_TRUE(bitwise_equal(x, y)) << "1 and 2 threads must give the same bits";
 }
 
 TEST(GatherLinear, ClearErrors) {

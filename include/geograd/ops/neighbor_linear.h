@@ -1,15 +1,16 @@
 #pragma once
 // gather_linear: gather K neighbours of every row from an index table, then one
-// linear map over the concatenated neighbour features. MeshConv, spiral
-// convolution and EdgeConv are built on it.
+// linear map over the concatenated neighbour features: the shape of spiral
+// convolution (MeshConv and EdgeConv have fused ops of their own).
 //
-// Forward gathers blocks of rows into a thread-local buffer and runs one GEMM per
-// block, so the (M, K*C) gathered matrix never exists. Backward never gathers:
-// with G[n, k, :] = sum of g[m, :] over the (m, k) with nbr[m, k] == n (built per
-// block of source rows through a CSR reverse index, summed in ascending m),
-//   dX[n]  = sum_k G[n, k, :] W_k          one GEMM per block of n
-//   dW_k^T = sum_n X[n]^T G[n, k, :]       one GEMM per block, per-thread partials
-// where W_k = weight[:, k*C : (k+1)*C]. Deterministic for a given thread count.
+// No gathered (M, K*C) matrix is ever built: the kernels of tensor/gemm_rows.h
+// read each neighbour row where it lies. Forward: out[m] = sum_k x[nbr[m, k]] W_k^T
+// with W_k = weight[:, k*C : (k+1)*C]. Backward, with G[n, k, :] the sum of g[m]
+// over the (m, k) with nbr[m, k] == n (ascending m, through a CSR reverse index):
+//   dX[n] = sum_k G[n, k, :] W_k           rows pointing into g, no scatter
+//   dW_k  = sum_m g[m]^T x[nbr[m, k]]      fixed chunks of m, partials summed in order
+// Bits do not depend on the thread count. Runs in the element type: the bfloat16
+// matmul precision does not apply to this op.
 #include <vector>
 
 #include "geograd/ops/record.h"
