@@ -27,6 +27,7 @@ template <class T>
 constexpr int kLanes = 64 / sizeof(T);
 constexpr int kMaxRows = 6;     // register tile: 6 rows x 4 vectors = 24 accumulators,
 constexpr int kPanelVecs = 4;   // + 4 for B + 1 broadcast, inside AVX-512's 32 registers
+constexpr int64_t kL1Bytes = 32 << 10;  // of B, read by all row tiles of a pass
 
 template <class T>
 inline __attribute__((always_inline)) Vec<T> load(const T* p) {
@@ -67,13 +68,14 @@ inline __attribute__((always_inline)) void store_row(const Vec<T> (&acc)[NV], T*
   }
 }
 
-// MR rows x one panel of NV vectors: c[r, :width] = beta c + bias + sum_s a_r,s B_s.
+// MR rows x one panel of NV vectors: c[r, :width] = beta c + bias + sum over
+// segments s in [s0, s1) of a_r,s B_s.
 template <class T, int MR, int NV>
-void rows_tile(int64_t S, int64_t L, const T* const* a, const T* zeros, const T* panel, int64_t ld, T* c,
-               int64_t ldc, int64_t width, T beta, const T* bias) {
+void rows_tile(int64_t S, int64_t s0, int64_t s1, int64_t L, const T* const* a, const T* zeros, const T* panel,
+               int64_t ld, T* c, int64_t ldc, int64_t width, T beta, const T* bias) {
   constexpr int W = kLanes<T>;
   Vec<T> acc[MR][NV] = {};
-  for (int64_t s = 0; s < S; ++s) {
+  for (int64_t s = s0; s < s1; ++s) {
     const T* ar[MR];
     bool any = false;
     for (int r = 0; r < MR; ++r) {
@@ -95,29 +97,31 @@ void rows_tile(int64_t S, int64_t L, const T* const* a, const T* zeros, const T*
   for (int r = 0; r < MR; ++r) store_row<T, NV>(acc[r], c + r * ldc, width, beta, bias);
 }
 
+#define GEOGRAD_ROWS_TILE_ARGS S, s0, s1, L, a, zeros, panel, ld, c, ldc, width, beta, bias
 template <class T, int MR>
-void rows_tile_nv(int nv, int64_t S, int64_t L, const T* const* a, const T* zeros, const T* panel, int64_t ld, T* c,
-                  int64_t ldc, int64_t width, T beta, const T* bias) {
+void rows_tile_nv(int nv, int64_t S, int64_t s0, int64_t s1, int64_t L, const T* const* a, const T* zeros,
+                  const T* panel, int64_t ld, T* c, int64_t ldc, int64_t width, T beta, const T* bias) {
   switch (nv) {
-    case 1: return rows_tile<T, MR, 1>(S, L, a, zeros, panel, ld, c, ldc, width, beta, bias);
-    case 2: return rows_tile<T, MR, 2>(S, L, a, zeros, panel, ld, c, ldc, width, beta, bias);
-    case 3: return rows_tile<T, MR, 3>(S, L, a, zeros, panel, ld, c, ldc, width, beta, bias);
-    default: return rows_tile<T, MR, 4>(S, L, a, zeros, panel, ld, c, ldc, width, beta, bias);
+    case 1: return rows_tile<T, MR, 1>(GEOGRAD_ROWS_TILE_ARGS);
+    case 2: return rows_tile<T, MR, 2>(GEOGRAD_ROWS_TILE_ARGS);
+    case 3: return rows_tile<T, MR, 3>(GEOGRAD_ROWS_TILE_ARGS);
+    default: return rows_tile<T, MR, 4>(GEOGRAD_ROWS_TILE_ARGS);
   }
 }
 
 template <class T>
-void rows_tile_any(int mr, int nv, int64_t S, int64_t L, const T* const* a, const T* zeros, const T* panel,
-                   int64_t ld, T* c, int64_t ldc, int64_t width, T beta, const T* bias) {
+void rows_tile_any(int mr, int nv, int64_t S, int64_t s0, int64_t s1, int64_t L, const T* const* a, const T* zeros,
+                   const T* panel, int64_t ld, T* c, int64_t ldc, int64_t width, T beta, const T* bias) {
   switch (mr) {
-    case 1: return rows_tile_nv<T, 1>(nv, S, L, a, zeros, panel, ld, c, ldc, width, beta, bias);
-    case 2: return rows_tile_nv<T, 2>(nv, S, L, a, zeros, panel, ld, c, ldc, width, beta, bias);
-    case 3: return rows_tile_nv<T, 3>(nv, S, L, a, zeros, panel, ld, c, ldc, width, beta, bias);
-    case 4: return rows_tile_nv<T, 4>(nv, S, L, a, zeros, panel, ld, c, ldc, width, beta, bias);
-    case 5: return rows_tile_nv<T, 5>(nv, S, L, a, zeros, panel, ld, c, ldc, width, beta, bias);
-    default: return rows_tile_nv<T, 6>(nv, S, L, a, zeros, panel, ld, c, ldc, width, beta, bias);
+    case 1: return rows_tile_nv<T, 1>(nv, GEOGRAD_ROWS_TILE_ARGS);
+    case 2: return rows_tile_nv<T, 2>(nv, GEOGRAD_ROWS_TILE_ARGS);
+    case 3: return rows_tile_nv<T, 3>(nv, GEOGRAD_ROWS_TILE_ARGS);
+    case 4: return rows_tile_nv<T, 4>(nv, GEOGRAD_ROWS_TILE_ARGS);
+    case 5: return rows_tile_nv<T, 5>(nv, GEOGRAD_ROWS_TILE_ARGS);
+    default: return rows_tile_nv<T, 6>(nv, GEOGRAD_ROWS_TILE_ARGS);
   }
 }
+#undef GEOGRAD_ROWS_TILE_ARGS
 
 // MR rows of A (P side) x NV vectors of one segment's columns, over terms
 // [t0, t1): c[r, :] += sum_t A[t, r] b[t*S + s][:].
@@ -191,12 +195,21 @@ void gemm_rows(int64_t rows, int64_t S, int64_t L, const T* const* a, const Pack
   constexpr int64_t W = kLanes<T>, PW = panel_cols<T>();
   thread_local std::vector<T> zeros;  // what a null row pointer reads
   if (zeros.size() < static_cast<size_t>(L)) zeros.assign(static_cast<size_t>(L), T(0));
-  for (int64_t r0 = 0; r0 < rows; r0 += kMaxRows) {
-    const int mr = static_cast<int>(std::min<int64_t>(kMaxRows, rows - r0));
-    for (int64_t p0 = 0; p0 < b.n; p0 += PW) {
-      const int64_t width = std::min(PW, b.n - p0), pw = (width + W - 1) / W * W;
-      rows_tile_any<T>(mr, static_cast<int>(pw / W), S, L, a + r0 * S, zeros.data(), b.data.data() + p0 * b.k, pw,
-                       c + r0 * ldc + p0, ldc, width, beta, bias ? bias + p0 : nullptr);
+  // Segments per pass: one pass's slice of a panel (L rows each) stays in L1
+  // while every row tile reads it; later passes add to what the first wrote.
+  const int64_t per_pass = std::max<int64_t>(1, kL1Bytes / std::max<int64_t>(1, L * PW * int64_t{sizeof(T)}));
+  for (int64_t s0 = 0; s0 < S; s0 += per_pass) {
+    const int64_t s1 = std::min(S, s0 + per_pass);
+    const T pass_beta = s0 == 0 ? beta : T(1);
+    const T* pass_bias = s0 == 0 ? bias : nullptr;
+    for (int64_t r0 = 0; r0 < rows; r0 += kMaxRows) {
+      const int mr = static_cast<int>(std::min<int64_t>(kMaxRows, rows - r0));
+      for (int64_t p0 = 0; p0 < b.n; p0 += PW) {
+        const int64_t width = std::min(PW, b.n - p0), pw = (width + W - 1) / W * W;
+        rows_tile_any<T>(mr, static_cast<int>(pw / W), S, s0, s1, L, a + r0 * S, zeros.data(),
+                         b.data.data() + p0 * b.k, pw, c + r0 * ldc + p0, ldc, width, pass_beta,
+                         pass_bias ? pass_bias + p0 : nullptr);
+      }
     }
   }
 }
@@ -206,24 +219,22 @@ void gemm_outer_sum(int64_t count, int64_t P, int64_t S, int64_t Q, const T* a, 
                     T* c, int64_t ldc) {
   constexpr int64_t W = kLanes<T>, PW = panel_cols<T>();
   const int64_t q_vec = Q / W * W;  // columns in whole vectors; the rest below
-  // Terms per pass: the gathered rows of one pass (S * Q each) stay in L2 while
-  // every tile of C walks over them.
-  const int64_t step = std::clamp<int64_t>((int64_t{512} << 10) / std::max<int64_t>(1, S * Q * sizeof(T)), 16, 1024);
+  // Terms per pass: one pass's rows of A and its slice of one panel of b stay in
+  // L1 while the row tiles of C walk over them.
+  const int64_t step = std::clamp<int64_t>(kL1Bytes / ((std::min(PW, Q) + P) * int64_t{sizeof(T)}), 16, 1024);
   for (int64_t t0 = 0; t0 < count; t0 += step) {
     const int64_t t1 = std::min(count, t0 + step);
-    for (int64_t p0 = 0; p0 < P; p0 += kMaxRows) {
-      const int mr = static_cast<int>(std::min<int64_t>(kMaxRows, P - p0));
-      for (int64_t s = 0; s < S; ++s) {
-        T* cs = c + p0 * ldc + s * Q;
-        for (int64_t q0 = 0; q0 < q_vec; q0 += PW)
-          outer_tile_any<T>(mr, static_cast<int>(std::min(PW, q_vec - q0) / W), t0, t1, S, s, a + p0, lda, b, q0,
-                            cs + q0, ldc);
-        for (int64_t t = t0; t < t1 && q_vec < Q; ++t) {
-          const T* bt = b[t * S + s];
-          if (!bt) continue;
-          for (int r = 0; r < mr; ++r)
-            for (int64_t q = q_vec; q < Q; ++q) cs[r * ldc + q] += a[t * lda + p0 + r] * bt[q];
-        }
+    for (int64_t s = 0; s < S; ++s) {
+      for (int64_t q0 = 0; q0 < q_vec; q0 += PW)
+        for (int64_t p0 = 0; p0 < P; p0 += kMaxRows)
+          outer_tile_any<T>(static_cast<int>(std::min<int64_t>(kMaxRows, P - p0)),
+                            static_cast<int>(std::min(PW, q_vec - q0) / W), t0, t1, S, s, a + p0, lda, b, q0,
+                            c + p0 * ldc + s * Q + q0, ldc);
+      for (int64_t t = t0; t < t1 && q_vec < Q; ++t) {  // the columns past the last whole vector
+        const T* bt = b[t * S + s];
+        if (!bt) continue;
+        for (int64_t p = 0; p < P; ++p)
+          for (int64_t q = q_vec; q < Q; ++q) c[p * ldc + s * Q + q] += a[t * lda + p] * bt[q];
       }
     }
   }
