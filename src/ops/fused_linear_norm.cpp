@@ -109,6 +109,33 @@ void dz_row(const T* __restrict z, const T* __restrict g, const T* __restrict a,
   }
 }
 
+// max_over_points: y[g, :] = act(z* a + c), z* the max over group g's N rows of
+// z (the min where a < 0: the norm then reverses the order); sel[g, o] = the row
+// of z* within the group, the first on ties.
+template <class T>
+void max_over_groups(const T* z, int64_t groups, int64_t N, int64_t O, const std::vector<T>& a,
+                     const std::vector<T>& c, T slope, T* y, int32_t* sel) {
+  std::vector<T> sign(static_cast<size_t>(O));
+  for (int64_t j = 0; j < O; ++j) sign[j] = a[j] < T(0) ? T(-1) : T(1);
+  const T* sg = sign.data();
+  parallel_for(groups, std::max<int64_t>(1, (int64_t{1} << 16) / std::max<int64_t>(1, N * O)), [&](int64_t g0, int64_t g1) {
+    std::vector<T> best(static_cast<size_t>(O));
+    T* bs = best.data();
+    for (int64_t grp = g0; grp < g1; ++grp) {
+      const T* zg = z + grp * N * O;
+      int32_t* at = sel + grp * O;
+      for (int64_t j = 0; j < O; ++j) bs[j] = sg[j] * zg[j], at[j] = 0;
+      for (int64_t n = 1; n < N; ++n) {
+        const T* zr = zg + n * O;
+        for (int64_t j = 0; j < O; ++j)
+          if (const T v = sg[j] * zr[j]; v > bs[j]) bs[j] = v, at[j] = static_cast<int32_t>(n);
+      }
+      for (int64_t j = 0; j < O; ++j) bs[j] *= sg[j];
+      apply_row(bs, a.data(), c.data(), slope, y + grp * O, O);
+    }
+  });
+}
+
 }  // namespace
 
 Tensor LinearNormAct::forward(const Tensor& input, const Tensor& weight, const Tensor& bias, const Tensor& bn_weight,
@@ -133,6 +160,8 @@ Tensor LinearNormAct::forward(const Tensor& input, const Tensor& weight, const T
   GEOGRAD_CHECK_SHAPE(o.training || running_mean.defined(), "linear_norm_act: eval mode needs running statistics");
   GEOGRAD_CHECK_SHAPE(!o.training || rows > 1, "linear_norm_act: expected more than 1 row per channel when training, got ",
                       input.shape().str());
+  GEOGRAD_CHECK_SHAPE(!o.max_over_points || (input.dim() >= 2 && input.size(-2) > 0),
+                      "linear_norm_act: the max over points needs (..., N, C) with N > 0, got ", input.shape().str());
   has_bias = bias.defined();
   Shape os = input.shape();
   os[os.rank() - 1] = O;
@@ -186,10 +215,21 @@ Tensor LinearNormAct::forward(const Tensor& input, const Tensor& weight, const T
     }
     std::vector<T> a, cc;
     fold<T>(bn_weight, bn_bias, scale, shift, a, cc);
+    const T slope = slope_of<T>(o);
+    if (o.max_over_points) {
+      if (!o.training) for_blocks(rows, [&](int64_t r0, int64_t r1, int64_t) { linear(r0, r1); });
+      const int64_t N = input.size(-2), groups = rows / N;
+      std::vector<int64_t> dims = os.vec();
+      dims.erase(dims.end() - 2);
+      out = Tensor::empty(Shape(dims), input.dtype());
+      selected = Tensor::empty(Shape{groups, O}, DType::I32);
+      max_over_groups(pz, groups, N, O, a, cc, slope, out.data<T>(), selected.data<int32_t>());
+      if (keep) z = zz;
+      return;
+    }
     // Without a graph a fresh z is overwritten by the output.
     out = (!keep && weight.defined()) ? zz : Tensor::empty(os, input.dtype());
     T* po = out.data<T>();
-    const T slope = slope_of<T>(o);
     // In eval the statistics are known up front: the GEMM runs in the same pass.
     for_blocks(rows, [&](int64_t r0, int64_t r1, int64_t) {
       if (!o.training) linear(r0, r1);
@@ -212,8 +252,21 @@ std::vector<Tensor> LinearNormAct::backward(const Tensor& g, Needs need) {
     const T *pz = z.data<T>(), *pg = g.data<T>();
     const double *sc = scale.data<double>(), *sh = shift.data<double>();
     std::vector<T> scT(sc, sc + O), shT(sh, sh + O);
-    // S1 = sum gy, S2 = sum gy * xhat, with gy = g * act'(y).
-    auto sums = column_sums(rows, O, [&](int64_t r, double* s1, double* s2) {
+    // S1 = sum gy, S2 = sum gy * xhat, with gy = g * act'(y). After a max over
+    // points gy lives on the selected rows only: gys[g, o] for row sel[g, o] of group g.
+    const bool grouped = selected.defined();
+    const int64_t max_groups = grouped ? selected.size(0) : 0, N = grouped ? rows / max_groups : 1;
+    const int32_t* sel = grouped ? selected.data<int32_t>() : nullptr;
+    std::vector<T> gys(static_cast<size_t>(max_groups * O));
+    auto sums = grouped ? column_sums(max_groups, O, [&](int64_t grp, double* s1, double* s2) {
+      for (int64_t c = 0; c < O; ++c) {
+        const T zv = pz[(grp * N + sel[grp * O + c]) * O + c], gc = pg[grp * O + c];
+        const T gy = zv * a[c] + cc[c] > T(0) ? gc : gc * slope;
+        gys[grp * O + c] = gy;
+        s1[c] += gy;
+        s2[c] += gy * (zv * scT[c] + shT[c]);
+      }
+    }) : column_sums(rows, O, [&](int64_t r, double* s1, double* s2) {
       grad_sums_row(pz + r * O, pg + r * O, a.data(), cc.data(), scT.data(), shT.data(), slope, s1, s2, O);
     });
     const std::vector<double>&S1 = sums.first, &S2 = sums.second;
@@ -241,10 +294,14 @@ std::vector<Tensor> LinearNormAct::backward(const Tensor& g, Needs need) {
     const bool want_dx = w.defined() && need[0], want_dw = w.defined() && need[1];
     if (want_dx) gx = Tensor::empty(x.shape(), x.dtype());
     const T* px = want_dw ? x.data<T>() : nullptr;
+    const std::vector<T> no_grad(static_cast<size_t>(grouped ? O : 0), T(0));
     auto dz_block = [&](int64_t r0, int64_t r1) {
       for (int64_t r = r0; r < r1; ++r)
-        dz_row(pz + r * O, pg + r * O, a.data(), cc.data(), scT.data(), shT.data(), k.data(), m1.data(), m2.data(),
-               slope, pd + r * O, O);
+        dz_row(pz + r * O, grouped ? no_grad.data() : pg + r * O, a.data(), cc.data(), scT.data(), shT.data(), k.data(),
+               m1.data(), m2.data(), slope, pd + r * O, O);
+      for (int64_t grp = r0 / N; grouped && grp * N < r1; ++grp)  // the selected rows in this block
+        for (int64_t c = 0; c < O; ++c)
+          if (const int64_t r = grp * N + sel[grp * O + c]; r >= r0 && r < r1) pd[r * O + c] += k[c] * gys[grp * O + c];
       // dX = dZ W on this block while its dZ is in cache.
       if (want_dx)
         kernels::gemm<T>(false, false, r1 - r0, C, O, T(1), pd + r0 * O, O, w.data<T>(), C, T(0),

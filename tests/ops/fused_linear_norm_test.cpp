@@ -27,14 +27,16 @@ struct Params {
   Tensor x, w, b, gamma, beta, rm, rv;
 };
 
-Params make(const Shape& xs, int64_t O, DType dt) {
+Params make(const Shape& xs, int64_t O, DType dt, bool signed_gamma = false) {
   manual_seed(11);
   const int64_t C = xs[xs.rank() - 1];
   Params p;
   p.x = Tensor::normal(xs, 0.5, 2.0).to(dt).set_requires_grad();
   p.w = Tensor::normal(Shape{O, C}, 0, 0.5).to(dt).set_requires_grad();
   p.b = Tensor::normal(Shape{O}, 3, 1).to(dt).set_requires_grad();
-  p.gamma = Tensor::uniform(Shape{O}, 0.5, 1.5).to(dt).set_requires_grad();
+  p.gamma = (signed_gamma ? Tensor::uniform(Shape{O}, -1.5, 1.5) : Tensor::uniform(Shape{O}, 0.5, 1.5))
+                .to(dt)
+                .set_requires_grad();
   p.beta = Tensor::normal(Shape{O}, 0, 0.3).to(dt).set_requires_grad();
   p.rm = Tensor::normal(Shape{O}, 0, 1).to(dt);
   p.rv = Tensor::uniform(Shape{O}, 0.5, 2).to(dt);
@@ -46,12 +48,17 @@ Tensor act(const Tensor& y, FusedActivation a) {
 }
 
 // Runs both forms from copies of the same parameters and compares everything.
-void compare(bool training, FusedActivation a, DType dt, double tol) {
+// With the max over points the unfused form ends in max over dim -2, and gamma
+// takes both signs (the fused op then takes the min of z for some channels).
+void compare(bool training, FusedActivation a, DType dt, double tol, const Shape& xs = Shape{3, 50, 6},
+             bool max_over_points = false) {
   LinearNormOptions o;
   o.training = training, o.activation = a, o.negative_slope = 0.2, o.momentum = 0.3;
-  Params f = make(Shape{3, 50, 6}, 5, dt), r = make(Shape{3, 50, 6}, 5, dt);
+  o.max_over_points = max_over_points;
+  Params f = make(xs, 5, dt, max_over_points), r = make(xs, 5, dt, max_over_points);
   const Tensor yf = linear_norm_act(f.x, f.w, f.b, f.gamma, f.beta, f.rm, f.rv, o);
-  const Tensor yr = act(batch_norm(linear(r.x, r.w, r.b), r.rm, r.rv, r.gamma, r.beta, training, 0.3), a);
+  Tensor yr = act(batch_norm(linear(r.x, r.w, r.b), r.rm, r.rv, r.gamma, r.beta, training, 0.3), a);
+  if (max_over_points) yr = max(yr, {static_cast<int>(xs.rank()) - 2});
   expect_near(yf, yr, tol, "output");
   expect_near(f.rm, r.rm, tol, "running_mean");
   expect_near(f.rv, r.rv, tol, "running_var");
@@ -77,6 +84,13 @@ TEST(LinearNormAct, TrainingMatchesUnfusedChain) {
 TEST(LinearNormAct, EvalMatchesUnfusedChain) {
   compare(false, FusedActivation::Relu, DType::F64, 1e-10);
   compare(false, FusedActivation::LeakyRelu, DType::F32, 2e-4);
+}
+
+TEST(LinearNormAct, MaxOverPointsMatchesUnfusedChainThenMax) {
+  compare(true, FusedActivation::Relu, DType::F64, 1e-10, Shape{3, 50, 6}, true);
+  compare(false, FusedActivation::LeakyRelu, DType::F64, 1e-10, Shape{6, 17, 6}, true);
+  // Groups of 1000 rows across blocks of 256, and more than two groups of 4096 rows (the dW partials).
+  compare(true, FusedActivation::Relu, DType::F32, 5e-4, Shape{9, 1000, 6}, true);
 }
 
 TEST(LinearNormAct, WithoutLinearIsBatchNormThenActivation) {

@@ -12,6 +12,13 @@
 // Eval: running statistics folded into one per-channel scale and shift.
 // Sums are in double over fixed blocks of rows, combined in block order, so the
 // result does not depend on the thread count.
+//
+// max_over_points: y = max over dim -2 of the above, (..., N, C) -> (..., O), the
+// end of every PointNet-style point MLP. The activated (rows, O) tensor and its
+// dense gradient are never formed: the activations are monotone and the norm is
+// per-channel affine, so the max is taken on z (its min where gamma < 0), and
+// backward sends the gradient to that one row per group and channel (the first
+// one on ties), plus the dense part through the batch statistics.
 #include "geograd/ops/record.h"
 
 namespace geograd {
@@ -24,13 +31,15 @@ struct LinearNormOptions {
   double eps = 1e-5;
   FusedActivation activation = FusedActivation::Relu;
   double negative_slope = 0.01;  // LeakyRelu
+  bool max_over_points = false;  // see above
 };
 
 namespace ops {
 
 // x: (..., C) rows; weight: (O, C) or undefined (then O = C, no linear);
 // bias: (O) or undefined (needs weight); gamma, beta: (O) or undefined;
-// running_mean / running_var (O) members, or undefined -> (..., O).
+// running_mean / running_var (O) members, or undefined -> (..., O)
+// (max_over_points: x (..., N, C) -> (..., O)).
 struct LinearNormAct {
   static constexpr const char* name = "linear_norm_act";
   LinearNormOptions o;
@@ -39,6 +48,7 @@ struct LinearNormAct {
   // saved
   Tensor x, w, gamma, beta, z;       // z = x W^T (never the bias: it is in the shift)
   Tensor scale, shift;               // (O) double: xhat = z * scale + shift
+  Tensor selected;                   // max_over_points: (groups, O) int32, the row in each group
   bool has_bias = false;
   Tensor forward(const Tensor& input, const Tensor& weight, const Tensor& bias, const Tensor& bn_weight,
                  const Tensor& bn_bias);

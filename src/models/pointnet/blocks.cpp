@@ -48,8 +48,9 @@ bool is_relu(const std::shared_ptr<nn::Layer>& l) {
 }
 }  // namespace
 
-Tensor run_mlp(const nn::MLP& mlp, const Tensor& x, size_t begin) {
+Tensor run_mlp(const nn::MLP& mlp, const Tensor& x, size_t begin, bool max_over_points) {
   Tensor h = x;
+  bool reduced = false;
   for (size_t i = begin; i < mlp.size();) {
     auto lin = std::dynamic_pointer_cast<nn::Linear>(mlp[i]);
     const size_t bn_at = lin ? i + 1 : i;
@@ -59,15 +60,16 @@ Tensor run_mlp(const nn::MLP& mlp, const Tensor& x, size_t begin) {
       o.training = bn->is_training();
       o.momentum = next_momentum(*bn);
       o.eps = bn->options.eps;
+      i = bn_at + 2;
+      o.max_over_points = reduced = max_over_points && i == mlp.size();  // the last layer takes the max itself
       h = linear_norm_act(h, lin ? lin->weight : Tensor(), lin ? lin->bias : Tensor(), bn->weight, bn->bias,
                           bn->running_mean, bn->running_var, o);
-      i = bn_at + 2;
     } else {
       h = mlp[i]->forward(h);
       ++i;
     }
   }
-  return h;
+  return max_over_points && !reduced ? max(h, {static_cast<int>(h.dim()) - 2}) : h;
 }
 
 Tensor mlp_max_over_points(const nn::MLP& mlp, const Tensor& x) {
@@ -75,9 +77,9 @@ Tensor mlp_max_over_points(const nn::MLP& mlp, const Tensor& x) {
   // About kChunkRows rows per chunk (a (2048, 1024) float activation is 8 MB).
   constexpr int64_t kChunkRows = 2048;
   const int64_t B = x.size(0), per = std::max<int64_t>(1, kChunkRows / std::max<int64_t>(1, x.size(1)));
-  if (mlp.is_training() || grad_enabled() || B <= per) return max(run_mlp(mlp, x), {1});
+  if (mlp.is_training() || grad_enabled() || B <= per) return run_mlp(mlp, x, 0, true);
   const int64_t chunks = (B + per - 1) / per;
-  auto run = [&](int64_t c) { return max(run_mlp(mlp, slice(x, 0, c * per, std::min(B, (c + 1) * per))), {1}); };
+  auto run = [&](int64_t c) { return run_mlp(mlp, slice(x, 0, c * per, std::min(B, (c + 1) * per)), 0, true); };
   std::vector<Tensor> parts(static_cast<size_t>(chunks));
   parts[0] = run(0);  // on this thread first, so a bad input throws here and not inside a parallel region
   // Threads take whole chunks: one parallel region instead of several per chunk

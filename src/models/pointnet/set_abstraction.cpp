@@ -55,8 +55,7 @@ Tensor GroupMlp::forward(const PointSet& points, const Tensor& centres) {
     const Tensor centre_term = linear(centres, slice(first->weight, 1, 0, 3));             // (B, M, C1)
     h = reshape(gather_points(per_point, idx, "SetAbstraction") - unsqueeze(centre_term, 2), {B, M * S, -1});
   }
-  h = run_mlp(*mlp, h, 1);
-  return max(reshape(h, {B, M, S, -1}), {2});
+  return run_mlp(*mlp, reshape(h, {B, M, S, -1}), 1, /*max_over_points=*/true);  // (B, M, C)
 }
 
 SetAbstraction::SetAbstraction(int npoint, const std::vector<GroupScale>& scales, int64_t in_channels)

@@ -28,8 +28,10 @@ std::shared_ptr<nn::MLP> fc_head(const std::vector<int64_t>& widths, double drop
 // is one linear_norm_act op with the layers' own parameters and running stats;
 // other layers (Dropout, a last plain Linear) run as they are. Same result as
 // mlp.forward, with one saved (rows, width) tensor per layer instead of three.
-// x: (..., in) -> (..., out).
-Tensor run_mlp(const nn::MLP& mlp, const Tensor& x, size_t begin = 0);
+// x: (..., in) -> (..., out). max_over_points: then the max over dim -2,
+// (..., N, in) -> (..., out), taken inside the last fused layer (its (rows, out)
+// activation is never formed; see linear_norm_act).
+Tensor run_mlp(const nn::MLP& mlp, const Tensor& x, size_t begin = 0, bool max_over_points = false);
 
 // x: (B, N, in) -> (B, out): the max over points of run_mlp(mlp, x). In eval every
 // cloud is independent, so the clouds run a few at a time and the widest
