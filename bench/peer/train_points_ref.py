@@ -3,6 +3,14 @@
 
 usage: python train_points_ref.py --model MODEL --data FILE.safetensors
            [--epochs 250] [--batch B] [--test-batch B] [--points N] [--threads 2] [--seed 1]
+           [--checkpoint STATE.pt [--stop-after E]]
+
+--checkpoint: the whole training state (weights, optimiser, RNGs, the epochs so far) is written
+there after every epoch (temp file + rename), and a run started with an existing file continues
+after its last epoch: the schedule, the random draws and so the result are those of one
+uninterrupted run. Only the new epochs' lines are printed; the summary covers all of them.
+--stop-after E ends the run after epoch E of the schedule (then continue with --checkpoint), as
+geograd train --stop-after does.
 
 MODEL and the recipe each follows (the reference code is imported, never copied: export
 it with bench/peer/setup_point_refs.sh, which sets DGCNN_SRC / POINTNET_SRC / POINTNET2_SRC):
@@ -144,6 +152,37 @@ def train_epoch(rec, x, y, batch):
     return loss_sum / batches, correct / seen
 
 
+def save_state(path, rec, history, config):
+    import numpy as np
+    import torch
+    state = {"net": rec.net.state_dict(), "opt": rec.opt.state_dict(), "history": history, "config": config,
+             "rng": (random.getstate(), np.random.get_state(), torch.get_rng_state())}
+    torch.save(state, path + ".tmp")
+    os.replace(path + ".tmp", path)
+
+
+def load_state(path, rec, config):
+    """the epochs done so far; rec continues after them"""
+    import numpy as np
+    import torch
+    try:
+        state = torch.load(path, weights_only=False)
+        if state["config"] != config:
+            raise SystemExit("train_points_ref: %s was written with other settings: %s" % (path, state["config"]))
+        history = state["history"]
+        for epoch in range(len(history)):  # replay the schedule; the optimiser state then overrides its lr
+            rec.start_epoch(epoch)
+        rec.net.load_state_dict(state["net"])
+        rec.opt.load_state_dict(state["opt"])
+    except (OSError, RuntimeError, KeyError, ValueError, EOFError) as e:  # truncated, not ours, ...
+        raise SystemExit("train_points_ref: %s: cannot resume from it (%s)" % (path, e))
+    py, npy, th = state["rng"]
+    random.setstate(py)
+    np.random.set_state(npy)
+    torch.set_rng_state(th)
+    return history
+
+
 def emit(d):
     sys.stdout.write(json.dumps(d) + "\n")
     sys.stdout.flush()
@@ -162,7 +201,11 @@ def main():
     ap.add_argument("--jitter", action="store_true", help="PointNet++ cls: also jitter N(0, 0.01) clipped 0.05")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--checkpoint", help="save the training state here every epoch; resume from it if it exists")
+    ap.add_argument("--stop-after", type=int, help="end after this epoch of the schedule (needs --checkpoint)")
     a = ap.parse_args()
+    if a.stop_after is not None and not a.checkpoint:
+        ap.error("--stop-after needs --checkpoint (to continue from)")
     if a.epochs < 1:
         ap.error("--epochs must be at least 1")
     for k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
@@ -192,7 +235,12 @@ def main():
 
     _, key, other = METRICS[task]
     history, t_start = [], time.perf_counter()
-    for epoch in range(a.epochs):
+    config = {k: v for k, v in vars(a).items() if k not in ("threads", "checkpoint", "stop_after")}
+    config["data"] = os.path.abspath(a.data)
+    if a.checkpoint and os.path.isfile(a.checkpoint):
+        history = load_state(a.checkpoint, rec, config)
+        log("resuming after epoch %d of %d from %s" % (len(history), a.epochs, a.checkpoint))
+    for epoch in range(len(history), min(a.epochs, a.stop_after or a.epochs)):
         rec.start_epoch(epoch)
         lr = rec.opt.param_groups[0]["lr"]
         t0 = time.perf_counter()
@@ -203,7 +251,12 @@ def main():
         row.update(seconds=round(time.perf_counter() - t0, 3), train_seconds=round(t1 - t0, 3))
         history.append(row)
         emit(row)
+        if a.checkpoint:
+            save_state(a.checkpoint, rec, history, config)
 
+    if len(history) < a.epochs:
+        log("stopped after epoch %d of %d; continue with --checkpoint %s" % (len(history), a.epochs, a.checkpoint))
+        return
     best = max(history, key=lambda r: (r[key], -r["epoch"]))
     emit({"summary": True, "model": a.model, "impl": rec.impl, "ref_commit": ref_commit(rec.ref),
           "torch": torch.__version__, "data": os.path.abspath(a.data), "task": task, "classes": num_classes,

@@ -255,10 +255,10 @@ std::vector<Tensor> LinearNormAct::backward(const Tensor& g, Needs need) {
     // S1 = sum gy, S2 = sum gy * xhat, with gy = g * act'(y). After a max over
     // points gy lives on the selected rows only: gys[g, o] for row sel[g, o] of group g.
     const bool grouped = selected.defined();
-    const int64_t max_groups = grouped ? selected.size(0) : 0, N = grouped ? rows / max_groups : 1;
+    const int64_t point_groups = grouped ? selected.size(0) : 0, N = grouped ? rows / point_groups : 1;
     const int32_t* sel = grouped ? selected.data<int32_t>() : nullptr;
-    std::vector<T> gys(static_cast<size_t>(max_groups * O));
-    auto sums = grouped ? column_sums(max_groups, O, [&](int64_t grp, double* s1, double* s2) {
+    std::vector<T> gys(static_cast<size_t>(point_groups * O));
+    auto sums = grouped ? column_sums(point_groups, O, [&](int64_t grp, double* s1, double* s2) {
       for (int64_t c = 0; c < O; ++c) {
         const T zv = pz[(grp * N + sel[grp * O + c]) * O + c], gc = pg[grp * O + c];
         const T gy = zv * a[c] + cc[c] > T(0) ? gc : gc * slope;

@@ -10,10 +10,8 @@
 #include "geograd/models/pointnet/blocks.h"
 #include "geograd/models/pointnet/pointnet2.h"
 #include "geograd/ops/elementwise.h"
-#include "geograd/ops/loss.h"
 #include "geograd/ops/reduce.h"
 #include "geograd/ops/shape.h"
-#include "geograd/optim/adam.h"
 #include "geograd/points/sampling.h"
 #include "models/points_test_data.h"
 
@@ -154,14 +152,6 @@ TEST(PointNet2, ClassifierOverfitsAFixedBatch) {
   PointNet2Classifier net(c);
   const PointBatch batch = random_batch(8, 64, 27);
   const Tensor target = Tensor::from_vector<int32_t>({0, 1, 2, 3, 0, 1, 2, 3}, Shape{8});
-  optim::Adam opt(net.parameters(), {});
-  double first = 0, last = 0;
-  for (int step = 0; step < 15; ++step) {
-    opt.zero_grad();
-    Tensor loss = cross_entropy(net.forward(batch), target);
-    loss.backward();
-    opt.step();
-    (step == 0 ? first : last) = loss.item();
-  }
+  const auto [first, last] = fit_fixed_batch(net, batch, target);
   EXPECT_LT(last, 0.5 * first) << "loss " << first << " -> " << last;
 }

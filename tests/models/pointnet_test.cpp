@@ -11,9 +11,7 @@
 #include "geograd/models/pointnet/blocks.h"
 #include "geograd/models/pointnet/pointnet.h"
 #include "geograd/ops/elementwise.h"
-#include "geograd/ops/loss.h"
 #include "geograd/ops/shape.h"
-#include "geograd/optim/adam.h"
 #include "models/points_test_data.h"
 
 using namespace geograd;
@@ -178,16 +176,7 @@ TEST(PointNetClassifier, OverfitsAFixedBatch) {
   PointNetClassifier net(c);
   const PointBatch batch = random_batch(8, 32, 12);
   const Tensor target = Tensor::from_vector<int32_t>({0, 1, 2, 3, 0, 1, 2, 3}, Shape{8});
-  optim::Adam opt(net.parameters(), {});
-  double first = 0, last = 0;
-  for (int step = 0; step < 15; ++step) {
-    opt.zero_grad();
-    const Tensor logits = net.forward(batch);  // before auxiliary_loss(), which it sets
-    Tensor loss = cross_entropy(logits, target) + net.auxiliary_loss();
-    loss.backward();
-    opt.step();
-    (step == 0 ? first : last) = loss.item();
-  }
+  const auto [first, last] = fit_fixed_batch(net, batch, target);
   EXPECT_LT(last, 0.5 * first) << "loss " << first << " -> " << last;
 }
 
@@ -216,16 +205,7 @@ TEST(PointNetSegmenter, OverfitsAFixedBatch) {
   const auto xyz = batch.xyz.to_vector<float>();
   for (size_t i = 0; i < xyz.size(); i += 3) labels.push_back(xyz[i] < -0.33f ? 0 : (xyz[i] < 0.33f ? 1 : 2));
   const Tensor target = Tensor::from_vector(labels, Shape{2, 32});
-  optim::Adam opt(net.parameters(), {});
-  double first = 0, last = 0;
-  for (int step = 0; step < 15; ++step) {
-    opt.zero_grad();
-    const Tensor logits = net.forward(batch);  // before auxiliary_loss(), which it sets
-    Tensor loss = cross_entropy(logits, target) + net.auxiliary_loss();
-    loss.backward();
-    opt.step();
-    (step == 0 ? first : last) = loss.item();
-  }
+  const auto [first, last] = fit_fixed_batch(net, batch, target);
   EXPECT_LT(last, 0.5 * first) << "loss " << first << " -> " << last;
 }
 

@@ -16,6 +16,7 @@
 #include "geograd/models/points/network.h"
 #include "geograd/nn/linear.h"
 #include "geograd/ops/ops.h"
+#include "geograd/optim/adam.h"
 
 namespace geograd::testing {
 
@@ -25,6 +26,25 @@ inline models::points::PointBatch random_batch(int64_t B, int64_t N, uint64_t se
   models::points::PointBatch b;
   b.xyz = Tensor::uniform(Shape{B, N, 3}, -1, 1);
   return b;
+}
+
+// The loss (cross-entropy + the network's auxiliary loss) at the first and the
+// last of `steps` Adam steps on one fixed batch: an overfit check.
+inline std::pair<double, double> fit_fixed_batch(models::points::PointNetwork& net,
+                                                 const models::points::PointBatch& batch, const Tensor& target,
+                                                 int steps = 15) {
+  optim::Adam opt(net.parameters(), {});
+  double first = 0, last = 0;
+  for (int step = 0; step < steps; ++step) {
+    opt.zero_grad();
+    const Tensor logits = net.forward(batch);  // before auxiliary_loss(), which it sets
+    const Tensor aux = net.auxiliary_loss();
+    Tensor loss = aux.defined() ? cross_entropy(logits, target) + aux : cross_entropy(logits, target);
+    loss.backward();
+    opt.step();
+    (step == 0 ? first : last) = loss.item();
+  }
+  return {first, last};
 }
 
 // Largest absolute difference of two tensors of the same shape, in float64.
