@@ -20,6 +20,7 @@ using namespace geograd::models::pointnet;
 using geograd::models::points::PointBatch;
 using geograd::models::points::PointModelConfig;
 
+using geograd::testing::fit_fixed_batch;
 using geograd::testing::random_batch;
 
 using geograd::testing::max_abs_diff;

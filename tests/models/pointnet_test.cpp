@@ -17,6 +17,7 @@
 using namespace geograd;
 using namespace geograd::models::pointnet;
 
+using geograd::testing::fit_fixed_batch;
 using geograd::testing::random_batch;
 
 namespace {
