@@ -2,8 +2,9 @@
 // per-face labels of a mesh, a coloured PLY (faces coloured by label) and, beside
 // it, OUT.eseg with one label per edge in MeshCNN's edge order (label values as
 // in the training data's .eseg files). With a point model (by the checkpoint's
-// architecture) the input is a point cloud or mesh, and OUT.ply holds the
-// model's points, each coloured by its label and carrying an int `label`.
+// architecture) the input is a point cloud or mesh: OUT.ply is the mesh with its
+// faces coloured by label, or every point of the cloud coloured and carrying an
+// int `label` (models/points/inference.h: how labels reach the whole input).
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -21,21 +22,30 @@ void segment_points(const std::string& model_path, const std::string& input, con
                     const Globals& globals) {
   models::points::PointModel model = models::points::load_point_model(model_path);
   const models::points::CloudSegmentation s = models::points::segment_file(model, input);
-  io::write_labelled_points_ply(ply, s.points, s.labels);
+  const std::vector<int32_t>& labels = s.is_mesh() ? s.face_labels : s.input_labels;
+  if (s.is_mesh()) {
+    std::vector<io::Rgb> colors;
+    for (int32_t l : labels) colors.push_back(io::label_color(l));
+    io::write_colored_ply(ply, s.vertices, s.faces, colors);
+  } else {
+    io::write_labelled_points_ply(ply, s.input_points, labels);
+  }
+  const char* unit = s.is_mesh() ? "faces" : "points";
   const size_t C = model.class_names.size();
   std::vector<int64_t> count(C, 0);
-  for (int32_t l : s.labels) ++count[l];
+  for (int32_t l : labels) ++count[l];
   if (json) {
     nlohmann::ordered_json legend = nlohmann::ordered_json::array();
     for (size_t c = 0; c < C; ++c)
-      legend.push_back(
-          {{"label", model.class_names[c]}, {"color", io::color_hex(io::label_color(c))}, {"points", count[c]}});
+      legend.push_back({{"label", model.class_names[c]}, {"color", io::color_hex(io::label_color(c))}, {unit, count[c]}});
     std::vector<std::string> names;
-    for (int32_t l : s.labels) names.push_back(model.class_names[l]);
-    print_json({{"file", input}, {"ply", ply}, {"legend", legend}, {"point_labels", names}});
+    for (int32_t l : labels) names.push_back(model.class_names[l]);
+    print_json({{"file", input}, {"ply", ply}, {"model_points", s.labels.size()}, {"legend", legend},
+                {s.is_mesh() ? "face_labels" : "point_labels", names}});
     return;
   }
-  out() << input << ": " << s.labels.size() << " points\nlabel  colour   points\n";
+  out() << input << ": " << labels.size() << " " << unit << " (the model saw " << s.labels.size()
+        << " points)\nlabel  colour   " << unit << "\n";
   for (size_t c = 0; c < C; ++c)
     out() << model.class_names[c] << "      " << io::color_hex(io::label_color(c)) << "  " << count[c] << "\n";
   log(globals) << "wrote " << ply << "\n";

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "geograd/io/mesh_io.h"
 #include "geograd/io/safetensors.h"
 #include "geograd/models/points/data.h"
 #include "io/cli_fixture.h"
@@ -97,25 +98,31 @@ TEST_F(CliPoints, TrainThenSegmentAndEvalASegmenter) {
   const Outcome s = geograd("segment --model '" + model + "' '" + kHuman + "/test/shrec__1.obj' --out '" + ply +
                             "' --json");
   ASSERT_EQ(s.exit_code, 0) << s.err;
+  // A mesh input: the model saw 64 sampled points; every face of the mesh is labelled and coloured.
   const nlohmann::json j = nlohmann::json::parse(s.out);
+  const int64_t faces = static_cast<int64_t>(io::read_mesh(kHuman + "/test/shrec__1.obj").faces.size() / 3);
   EXPECT_EQ(j["legend"].size(), 8u);
-  EXPECT_EQ(j["point_labels"].size(), 64u);
+  EXPECT_EQ(j["model_points"], 64);
+  EXPECT_EQ(j["face_labels"].size(), static_cast<size_t>(faces));
   int64_t total = 0;
-  for (const auto& entry : j["legend"]) total += entry["points"].get<int64_t>();
-  EXPECT_EQ(total, 64);
-  const std::string header = read_bytes(ply).substr(0, 300);
-  EXPECT_TRUE(contains(header, "element vertex 64\n") && contains(header, "property int label\n") &&
+  for (const auto& entry : j["legend"]) total += entry["faces"].get<int64_t>();
+  EXPECT_EQ(total, faces);
+  const std::string header = read_bytes(ply).substr(0, 400);
+  EXPECT_TRUE(contains(header, "element face " + std::to_string(faces) + "\n") &&
               contains(header, "property uchar red\n"))
       << header;
 
-  // A point-cloud input works too: the points of a sampled mesh, written as .xyz.
+  // A point-cloud input: all of its 200 points are labelled, though the model takes 64.
   models::points::CloudOptions o;
   o.num_points = 200;
   geograd::testing::write_xyz(dir.file("cloud.xyz"), models::points::load_cloud(kHuman + "/test/shrec__10.obj", o).xyz);
   const Outcome sc = geograd("segment --model '" + model + "' '" + dir.file("cloud.xyz") + "' --out '" +
                              dir.file("cloud.ply") + "'");
   ASSERT_EQ(sc.exit_code, 0) << sc.err;
-  EXPECT_TRUE(contains(sc.out, "64 points")) << sc.out;
+  EXPECT_TRUE(contains(sc.out, "200 points (the model saw 64 points)")) << sc.out;
+  const std::string cloud_header = read_bytes(dir.file("cloud.ply")).substr(0, 300);
+  EXPECT_TRUE(contains(cloud_header, "element vertex 200\n") && contains(cloud_header, "property int label\n"))
+      << cloud_header;
 
   const Outcome e = geograd("eval --model '" + model + "' --data '" + kHuman + "' --json");
   ASSERT_EQ(e.exit_code, 0) << e.err;

@@ -14,11 +14,23 @@ using CloudClassification = models::Classification;
 std::vector<CloudClassification> classify_files(PointModel& model, const std::vector<std::string>& paths,
                                                 int batch_size = 16);
 
+// The model labels the num_points points it sees; the whole input then takes
+// the label of the nearest of them: every point of a point cloud, and every face
+// of a mesh (from the face's centroid), so a large cloud or a mesh is labelled
+// throughout, not only where the model looked.
 struct CloudSegmentation {
   std::string path;
-  std::vector<double> points;        // N x 3 in the file's coordinates
+  std::vector<double> points;        // N x 3: the model's points, in the file's coordinates
   std::vector<int32_t> labels;       // N
   std::vector<float> probabilities;  // N x num_classes
+  // a point-cloud input: all of its points and their labels
+  std::vector<double> input_points;  // P x 3
+  std::vector<int32_t> input_labels;
+  // a mesh input: its triangles and a label per face
+  std::vector<double> vertices;  // V x 3
+  std::vector<int32_t> faces;    // F x 3
+  std::vector<int32_t> face_labels;
+  bool is_mesh() const { return !faces.empty(); }
 };
 CloudSegmentation segment_file(PointModel& model, const std::string& path);
 
