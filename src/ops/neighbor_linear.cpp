@@ -28,6 +28,12 @@ T* scratch(size_t n) {
 
 std::string str(const Tensor& t) { return t.defined() ? t.shape().str() : "undefined"; }
 
+// rows[e] = row nbr[e] of x (C wide), or null for -1, for the `count` entries of nbr.
+template <class T>
+void neighbour_rows(const int32_t* nbr, int64_t count, const T* x, int64_t C, const T** rows) {
+  for (int64_t e = 0; e < count; ++e) rows[e] = nbr[e] < 0 ? nullptr : x + int64_t{nbr[e]} * C;
+}
+
 // dX[n] = sum_k G[n, k, :] W_k with G[n, k, :] the sum of g[m] over the entries
 // nbr[m, k] == n (ascending m): a row of gemm_rows whose segment k points into g
 // when one entry reads (n, k) -- the usual case -- or at a sum when several do.
@@ -89,10 +95,7 @@ Tensor weight_gradient(const int32_t* pn, const T* pg, const T* px, int64_t C, i
     const T** rows = scratch<const T*>(static_cast<size_t>(rows_per * K));
     for (int64_t c = c0; c < c1; ++c) {
       const int64_t m0 = c * rows_per, n = std::min(M, m0 + rows_per) - m0;
-      for (int64_t e = 0; e < n * K; ++e) {
-        const int32_t src = pn[m0 * K + e];
-        rows[e] = src < 0 ? nullptr : px + int64_t{src} * C;
-      }
+      neighbour_rows(pn + m0 * K, n * K, px, C, rows);
       kernels::gemm_outer_sum<T>(n, Cout, K, C, pg + m0 * Cout, Cout, rows, partial.data<T>() + c * Cout * KC, KC);
     }
   });
@@ -137,10 +140,7 @@ Tensor GatherLinear::forward(const Tensor& input, const Tensor& neighbours, cons
       const T** rows = scratch<const T*>(static_cast<size_t>(kBlockRows * K));
       for (int64_t blk = b0; blk < b1; ++blk) {
         const int64_t m0 = blk * kBlockRows, n = std::min(M, m0 + kBlockRows) - m0;
-        for (int64_t e = 0; e < n * K; ++e) {
-          const int32_t src = pn[m0 * K + e];
-          rows[e] = src < 0 ? nullptr : px + int64_t{src} * C;
-        }
+        neighbour_rows(pn + m0 * K, n * K, px, C, rows);
         kernels::gemm_rows<T>(n, K, C, rows, wt, T(0), pb, po + m0 * Cout, Cout);
       }
     });
