@@ -38,6 +38,8 @@ import torch.nn as nn
 import torch.nn.functional as F
 from safetensors.torch import save_file
 
+from golden_common import gradients_and_buffers
+
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
 EPS_SMOOTH = 0.2
 MARGIN = 5e-6  # relative to the largest magnitude of the compared quantity; float32 rounding is ~1e-7
@@ -193,10 +195,7 @@ def run(build, shape, classes, seed):
     t["output"] = out.detach()
     t["loss"] = loss.detach()
     t["grad.input"] = xd.grad
-    for k, p in model.named_parameters():
-        t[f"grad.{k}"] = p.grad
-    for k, b in model.named_buffers():
-        t[f"state_after.{k}"] = b.detach().clone()
+    t.update(gradients_and_buffers(model))
     return {k: v.contiguous() for k, v in t.items()}, M.worst
 
 

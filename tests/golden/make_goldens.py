@@ -29,6 +29,8 @@ import torch.nn as nn
 import torch.nn.functional as F
 from safetensors.torch import save_file
 
+from golden_common import gradients_and_buffers
+
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
 LABEL_SMOOTHING = 0.1
 
@@ -84,10 +86,7 @@ def golden(name, model, x, target, class_weights, loss_fn, description):
     tensors["output"] = out.detach()
     tensors["loss"] = loss.detach()
     tensors["grad.input"] = xd.grad
-    for k, p in model.named_parameters():
-        tensors[f"grad.{k}"] = p.grad
-    for k, b in model.named_buffers():
-        tensors[f"state_after.{k}"] = b.detach().clone()
+    tensors.update(gradients_and_buffers(model))
     tensors = {k: v.contiguous() for k, v in tensors.items()}
     metadata = {"description": description, "torch_version": torch.__version__,
                 "label_smoothing": json.dumps(LABEL_SMOOTHING)}
