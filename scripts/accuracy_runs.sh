@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# The long accuracy runs behind docs/results.md, each with its reference recipe,
+# resumable across sessions (a run continued later gives the same result as one
+# uninterrupted run):
+#   bash scripts/accuracy_runs.sh JOB...      run (or continue) the jobs one after another
+#   bash scripts/accuracy_runs.sh list        the job names
+#   python3 scripts/accuracy_table.py RUNS    best / final epoch of every job so far
+# geograd jobs write RUNS/JOB.{safetensors,last.safetensors,metrics.jsonl,curves.svg}
+# and continue from RUNS/JOB.last.safetensors; the PyTorch reference jobs
+# (ref-*, bench/peer/train_points_ref.py on the exact points geograd samples) write
+# RUNS/JOB.jsonl and continue from RUNS/JOB.pt. A finished job is skipped.
+# Environment: DATA (default ../shared/data), RUNS (default runs/), GEOGRAD
+# (default build/apps/geograd, e.g. from scripts/demo.sh), THREADS (default 1 per
+# job), STOP_AFTER (end each job after this epoch of its schedule), PYTHON and
+# DGCNN_SRC / POINTNET_SRC / POINTNET2_SRC for the reference jobs
+# (bench/peer/setup_point_refs.sh).
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+data="${DATA:-$root/../shared/data}"
+runs="${RUNS:-$root/runs}"
+geograd="${GEOGRAD:-$root/build/apps/geograd}"
+python="${PYTHON:-/work/venv/bin/python}"
+threads="${THREADS:-1}"
+
+# JOB -> "geograd PRESET DATASET SEED" or "ref MODEL SAMPLE SEED" (SAMPLE: a
+# `geograd sample` file made on first use, named after its dataset and task).
+job_spec() {
+  case "$1" in
+    meshcnn-shrec16)        echo "geograd shrec_16 shrec_16 1" ;;
+    meshcnn-human-seg)      echo "geograd human_seg human_seg 0" ;;
+    meshcnn-coseg-vases)    echo "geograd coseg_vases coseg_vases 0" ;;
+    meshcnn-coseg-chairs)   echo "geograd coseg_chairs coseg_chairs 0" ;;
+    meshcnn-coseg-aliens)   echo "geograd coseg_aliens coseg_aliens 0" ;;
+    pointnet-cls-shrec16)   echo "geograd pointnet-cls shrec_16 0" ;;
+    dgcnn-cls-shrec16)      echo "geograd dgcnn-cls shrec_16 0" ;;
+    pointnet2-cls-shrec16)  echo "geograd pointnet2-ssg-cls shrec_16 0" ;;
+    pointnet2-seg-human)    echo "geograd pointnet2-seg human_seg 0" ;;
+    dgcnn-seg-human)        echo "geograd dgcnn-seg human_seg 0" ;;
+    ref-pointnet-cls-shrec16)  echo "ref pointnet_ft shrec_16-cls-1024 0" ;;
+    ref-dgcnn-cls-shrec16)     echo "ref dgcnn shrec_16-cls-1024 0" ;;
+    ref-pointnet2-cls-shrec16) echo "ref pointnet2_ssg shrec_16-cls-1024 0" ;;
+    *) return 1 ;;
+  esac
+}
+jobs_list="meshcnn-shrec16 meshcnn-human-seg meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-aliens
+pointnet-cls-shrec16 dgcnn-cls-shrec16 pointnet2-cls-shrec16 pointnet2-seg-human dgcnn-seg-human
+ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-pointnet2-cls-shrec16"
+
+stop_args=()
+[ -n "${STOP_AFTER:-}" ] && stop_args=(--stop-after "$STOP_AFTER")
+
+run_geograd() {  # JOB PRESET DATASET SEED
+  local out="$runs/$1.safetensors" resume=()
+  [ -f "$runs/$1.last.safetensors" ] && resume=(--resume "$runs/$1.last.safetensors")
+  local status=0
+  nice -n 19 "$geograd" --threads "$threads" train --preset "$2" --data "$data/$3" --out "$out" --seed "$4" \
+    "${resume[@]}" "${stop_args[@]}" 2>> "$runs/$1.log" || status=$?
+  if [ "$status" -ne 0 ] && tail -n 1 "$runs/$1.log" | grep -q "nothing to train"; then
+    echo "$1: finished earlier" >&2
+  elif [ "$status" -ne 0 ]; then
+    echo "$1: failed, see $runs/$1.log" >&2
+    return "$status"
+  fi
+}
+
+run_ref() {  # JOB MODEL SAMPLE SEED
+  local sample="$runs/$3.safetensors" dataset="${3%%-*}" rest="${3#*-}"
+  local task="${rest%%-*}" points="${rest#*-}"
+  if grep -q '"summary": true' "$runs/$1.jsonl" 2>/dev/null; then
+    echo "$1: finished earlier" >&2
+    return 0
+  fi
+  [ -f "$sample" ] || "$geograd" sample --data "$data/$dataset" --task "$task" --points "$points" --seed "$4" \
+    --out "$sample" >&2
+  nice -n 19 "$python" "$root/bench/peer/train_points_ref.py" --model "$2" --data "$sample" --threads "$threads" \
+    --seed "$4" --checkpoint "$runs/$1.pt" "${stop_args[@]}" >> "$runs/$1.jsonl" 2>> "$runs/$1.log"
+}
+
+[ $# -gt 0 ] || { echo "usage: bash scripts/accuracy_runs.sh JOB... | list" >&2; exit 2; }
+if [ "$1" = list ]; then
+  echo "$jobs_list" | tr ' ' '\n'
+  exit 0
+fi
+for job in "$@"; do
+  job_spec "$job" > /dev/null || { echo "accuracy_runs: no job '$job' (see: list)" >&2; exit 2; }
+done
+[ -x "$geograd" ] || { echo "accuracy_runs: no $geograd (bash scripts/demo.sh builds it; or set GEOGRAD)" >&2; exit 1; }
+mkdir -p "$runs"
+for job in "$@"; do
+  read -r kind a b seed <<< "$(job_spec "$job")"
+  echo "$job: $(date -u '+%Y-%m-%d %H:%M UTC') $kind $a on $b, seed $seed" | tee -a "$runs/$job.log" >&2
+  if [ "$kind" = geograd ]; then run_geograd "$job" "$a" "$b" "$seed"; else run_ref "$job" "$a" "$b" "$seed"; fi
+done
