@@ -236,7 +236,7 @@ def main():
     _, key, other = METRICS[task]
     history, t_start = [], time.perf_counter()
     config = {k: v for k, v in vars(a).items() if k not in ("threads", "checkpoint", "stop_after")}
-    config["data"] = os.path.abspath(a.data)
+    config["data"] = os.path.realpath(a.data)
     if a.checkpoint and os.path.isfile(a.checkpoint):
         history = load_state(a.checkpoint, rec, config)
         log("resuming after epoch %d of %d from %s" % (len(history), a.epochs, a.checkpoint))
