@@ -1,8 +1,7 @@
 // MeshCNN workloads on real meshes, the configurations the reference is timed
 // with (bench/peer/bench_meshcnn_ref.py runs the reference on the same meshes):
 //   cls: shrec_16 preset (750 edges, batch 16);  seg: human_seg preset (2280, batch 12)
-//   train step = forward + backward + Adam; inference = predict() on the batch
-//   (class probabilities, as classify / segment / eval run it);
+//   train step = forward + backward + Adam; inference = forward under NoGradGuard;
 //   prep = read + edge table + features + normalisation, per mesh.
 // Meshes: by default real ones from ../shared/data (shrec_16 with the shrec_16
 // preset, human_seg); with GEOGRAD_MESHCNN_BENCH_DATA=DIR the synthetic sets the
@@ -12,8 +11,8 @@
 #include <memory>
 
 #include "bench_util.h"
+#include "geograd/autograd/grad_mode.h"
 #include "geograd/models/meshcnn/data.h"
-#include "geograd/models/meshcnn/evaluate.h"
 #include "geograd/models/meshcnn/networks.h"
 #include "geograd/ops/ops.h"
 #include "geograd/optim/adam.h"
@@ -102,12 +101,12 @@ void train_step(benchmark::State& state, Workload& w) {
 void inference(benchmark::State& state, Workload& w) {
   manual_seed(0);
   auto net = make_network(w.net);
-  std::vector<const MeshInput*> inputs;
-  for (const MeshInput& in : w.inputs) inputs.push_back(&in);
-  const int batch = static_cast<int>(inputs.size());
-  predict(*net, inputs, batch);
+  net->eval();
+  const MeshBatch batch = w.batch();
+  NoGradGuard no_grad;
+  net->forward(batch.x, batch.meshes);
   const bench::NoiseProbe probe;
-  for (auto _ : state) benchmark::DoNotOptimize(predict(*net, inputs, batch).raw_data());
+  for (auto _ : state) benchmark::DoNotOptimize(net->forward(batch.x, batch.meshes));
   bench::report_common(state, probe);
   state.counters["meshes"] = static_cast<double>(w.inputs.size());  // per-mesh time = real time / meshes
 }

@@ -6,7 +6,6 @@
 #include <filesystem>
 
 #include "geograd/autograd/grad_mode.h"
-#include "geograd/core/parallel.h"
 #include "geograd/core/random.h"
 #include "geograd/models/meshcnn/evaluate.h"
 #include "geograd/models/meshcnn/inference.h"
@@ -110,36 +109,6 @@ TEST(MeshCnnSegmenter, OutputsOneRowPerPaddedEdge) {
   EXPECT_EQ(out.shape(), (Shape{1, c.ninput_edges, c.nclasses}));
   sum(square(out)).backward();
   for (const auto& [name, p] : net.named_parameters()) EXPECT_TRUE(p.grad().defined()) << name;
-}
-
-TEST(MeshCnnPredict, MeshesPerThreadGiveTheBatchedResults) {
-  // Several threads take whole meshes; one thread runs batches. The same results up to
-  // rounding (a product over a batch of one takes other GEMM paths), for the classifier
-  // (GroupNorm, pooling) and the U-Net (instance norm, unpooling).
-  const mesh::MeshDataset cls = mesh::list_classification(kShrec, "test"), seg = mesh::list_segmentation(kHuman, "test");
-  NetConfig seg_config = find_preset("human_seg").net;
-  seg_config.ncf = {8, 16, 16, 16};
-  seg_config.resblocks = 1;
-  seg_config.nclasses = seg.num_classes();
-  for (const auto& [config, data] : {std::pair{small_classifier(cls.num_classes()), &cls}, {seg_config, &seg}}) {
-    const std::vector<std::string> files = first_meshes(*data, 5);
-    const mesh::FeatureStats stats = mesh::compute_feature_stats(files, config.ninput_edges);
-    std::vector<MeshInput> inputs;
-    for (const std::string& f : files) inputs.push_back(prepare_input(f, config, stats));
-    std::vector<const MeshInput*> ptrs;
-    for (const MeshInput& in : inputs) ptrs.push_back(&in);
-    manual_seed(5);
-    const auto net = make_network(config);
-    const int saved = num_threads();
-    set_num_threads(1);
-    const Tensor batched = predict(*net, ptrs, 4);  // batches of 4 and 1
-    set_num_threads(2);
-    const Tensor per_mesh = predict(*net, ptrs, 4);
-    set_num_threads(saved);
-    ASSERT_EQ(batched.shape(), per_mesh.shape());
-    const auto a = batched.to_vector<float>(), b = per_mesh.to_vector<float>();
-    for (size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-5) << "probability " << i;
-  }
 }
 
 TEST(MeshCnnMetrics, FaceLabelsFromEdges) {

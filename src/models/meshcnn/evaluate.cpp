@@ -4,7 +4,6 @@
 #include <cstring>
 
 #include "geograd/autograd/grad_mode.h"
-#include "geograd/core/parallel.h"
 #include "geograd/ops/ops.h"
 
 namespace geograd::models::meshcnn {
@@ -18,30 +17,12 @@ Tensor predict(MeshNetwork& net, const std::vector<const MeshInput*>& inputs, in
   Shape out_shape = c.task == TaskKind::Classification ? Shape{n, c.nclasses} : Shape{n, c.ninput_edges, c.nclasses};
   Tensor out = Tensor::empty(out_shape);
   const int64_t per_mesh = out_shape.numel() / n;
-  auto run = [&](int64_t b0, int64_t b1) {
+  for (int64_t b0 = 0; b0 < n; b0 += batch_size) {
+    const int64_t b1 = std::min(n, b0 + batch_size);
     const MeshBatch batch = make_batch({inputs.begin() + b0, inputs.begin() + b1}, c.ninput_edges);
     const Tensor probs = softmax(net.forward(batch.x, batch.meshes), -1);
     std::memcpy(out.data<float>() + b0 * per_mesh, probs.data<float>(), probs.nbytes());
-  };
-  if (num_threads() == 1 || n == 1) {
-    for (int64_t b0 = 0; b0 < n; b0 += batch_size) run(b0, std::min(n, b0 + batch_size));
-    return out;
   }
-  // In eval every mesh is independent: threads take whole meshes, one at a time
-  // (the ops inside then run serially), instead of every op splitting a batch, so
-  // the network runs without barriers and each mesh's activations stay in cache.
-  // Same results up to rounding (a product over one mesh may take another GEMM path).
-  run(0, 1);  // on this thread first, so a bad input throws here and not inside a parallel region
-  std::vector<std::string> errors(static_cast<size_t>(n));
-  parallel_for(n - 1, 1, [&](int64_t i0, int64_t i1) {
-    const NoGradGuard guard;  // grad mode is per thread
-    for (int64_t i = i0 + 1; i < i1 + 1; ++i) try {
-        run(i, i + 1);
-      } catch (const std::exception& e) {
-        errors[static_cast<size_t>(i)] = e.what();
-      }
-  });
-  for (const std::string& e : errors) GEOGRAD_CHECK(e.empty(), e);
   return out;
 }
 

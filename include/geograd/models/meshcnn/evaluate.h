@@ -17,9 +17,8 @@
 
 namespace geograd::models::meshcnn {
 
-// Softmax probabilities, in eval mode without a graph: classification
-// (N, nclasses); segmentation (N, ninput_edges, nclasses). One thread runs
-// batches of batch_size; several threads take whole meshes each.
+// Softmax probabilities, in eval mode without a graph, batch by batch:
+// classification (N, nclasses); segmentation (N, ninput_edges, nclasses).
 Tensor predict(MeshNetwork& net, const std::vector<const MeshInput*>& inputs, int batch_size);
 
 // Per-face labels from per-edge probabilities (E x C, row-major) and face_edges (F x 3).
