@@ -121,3 +121,22 @@ TEST(GatherLinear, ClearErrors) {
   EXPECT_THROW(gather_linear(x, Tensor::from_vector<int32_t>({0, 1}, {1, 2}), w, Tensor::zeros({3})), ShapeError);
   EXPECT_THROW(gather_linear(x, Tensor::zeros({1, 2}), w), ShapeError);
 }
+
+TEST(GatherLinear, EmptyAndAllMissingInputs) {
+  // No output rows: an empty result and zero gradients.
+  Tensor x = Tensor::normal({3, 4}, 0, 1).set_requires_grad(), w = Tensor::normal({5, 8}, 0, 1).set_requires_grad();
+  const Tensor none = gather_linear(x, Tensor::empty({0, 2}, DType::I32), w);
+  EXPECT_EQ(none.shape(), Shape({0, 5}));
+  sum(none).backward();
+  EXPECT_EQ(sum(abs(x.grad())).item(), 0.0);
+  EXPECT_EQ(sum(abs(w.grad())).item(), 0.0);
+  // Every neighbour missing: the bias alone, and no gradient reaches x or W.
+  x.zero_grad(), w.zero_grad();
+  const Tensor b = Tensor::normal({5}, 0, 1);
+  const Tensor y = gather_linear(x, Tensor::full({7, 2}, -1, DType::I32), w, b);
+  for (int64_t r = 0; r < 7; ++r)
+    for (int64_t o = 0; o < 5; ++o) EXPECT_EQ(y.to_vector<float>()[r * 5 + o], b.to_vector<float>()[o]);
+  sum(y).backward();
+  EXPECT_EQ(sum(abs(x.grad())).item(), 0.0);
+  EXPECT_EQ(sum(abs(w.grad())).item(), 0.0);
+}
