@@ -77,13 +77,7 @@ void rows_tile(int64_t S, int64_t s0, int64_t s1, int64_t L, const T* const* a, 
   Vec<T> acc[MR][NV] = {};
   for (int64_t s = s0; s < s1; ++s) {
     const T* ar[MR];
-    bool any = false;
-    for (int r = 0; r < MR; ++r) {
-      const T* p = a[r * S + s];
-      any |= p != nullptr;
-      ar[r] = p ? p : zeros;
-    }
-    if (!any) continue;
+    for (int r = 0; r < MR; ++r) ar[r] = a[r * S + s] ? a[r * S + s] : zeros;
     const T* bs = panel + s * L * ld;
     for (int64_t l = 0; l < L; ++l) {
       Vec<T> bv[NV];

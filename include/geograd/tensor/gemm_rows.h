@@ -9,7 +9,8 @@
 //                   B_s = rows s*L .. s*L+L-1 of a packed K x N matrix, K = S*L
 //   gemm_outer_sum: C[:, s*Q : s*Q+Q] += sum_t A[t, :]^T b[t*S + s]  (weight gradients)
 //
-// A null row pointer is a row of zeros (its segment or term is skipped). Serial:
+// gemm_rows reads a null row pointer as a row of zeros (so 0 * inf is NaN, as in a
+// dense product); gemm_outer_sum skips a term with a null pointer. Serial:
 // callers split rows over threads, so the bits depend on their split only.
 // Always in the element type: the bfloat16 matmul precision does not apply.
 // Instantiated for float and double.
@@ -31,7 +32,7 @@ struct PackedB {
 template <class T>
 PackedB<T> pack_b(const T* src, int64_t ld, bool transposed, int64_t k, int64_t n);
 
-// rows x b.n output. a: rows * S pointers, each to L contiguous elements or null;
+// rows x b.n output. a: rows * S pointers, each to L contiguous elements or null (zeros);
 // S * L == b.k. beta is 0 (C is not read) or 1; bias: b.n elements or null.
 template <class T>
 void gemm_rows(int64_t rows, int64_t S, int64_t L, const T* const* a, const PackedB<T>& b, T beta, const T* bias,
