@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cstring>
 
+// Vectors are passed by value only between inlined functions of this file, so
+// the ABI note GCC gives for builds without AVX-512 (GEOGRAD_PORTABLE) is moot.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace geograd::kernels {
 
 namespace {
