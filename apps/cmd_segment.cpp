@@ -3,8 +3,9 @@
 // it, OUT.eseg with one label per edge in MeshCNN's edge order (label values as
 // in the training data's .eseg files). With a point model (by the checkpoint's
 // architecture) the input is a point cloud or mesh: OUT.ply is the mesh with its
-// faces coloured by label, or every point of the cloud coloured and carrying an
-// int `label` (models/points/inference.h: how labels reach the whole input).
+// faces coloured by label (and OUT.points.ply the points the model labelled), or
+// every point of the cloud coloured and carrying an int `label`
+// (models/points/inference.h: how labels reach the whole input).
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -23,10 +24,13 @@ void segment_points(const std::string& model_path, const std::string& input, con
   models::points::PointModel model = models::points::load_point_model(model_path);
   const models::points::CloudSegmentation s = models::points::segment_file(model, input);
   const std::vector<int32_t>& labels = s.is_mesh() ? s.face_labels : s.input_labels;
+  // A mesh: OUT.ply with its faces coloured, and the points the model labelled beside it.
+  const std::string points_ply = std::filesystem::path(ply).replace_extension(".points.ply").string();
   if (s.is_mesh()) {
     std::vector<io::Rgb> colors;
     for (int32_t l : labels) colors.push_back(io::label_color(l));
     io::write_colored_ply(ply, s.vertices, s.faces, colors);
+    io::write_labelled_points_ply(points_ply, s.points, s.labels);
   } else {
     io::write_labelled_points_ply(ply, s.input_points, labels);
   }
@@ -40,15 +44,19 @@ void segment_points(const std::string& model_path, const std::string& input, con
       legend.push_back({{"label", model.class_names[c]}, {"color", io::color_hex(io::label_color(c))}, {unit, count[c]}});
     std::vector<std::string> names;
     for (int32_t l : labels) names.push_back(model.class_names[l]);
-    print_json({{"file", input}, {"ply", ply}, {"model_points", s.labels.size()}, {"legend", legend},
-                {s.is_mesh() ? "face_labels" : "point_labels", names}});
+    nlohmann::ordered_json j = {{"file", input}, {"ply", ply}};
+    if (s.is_mesh()) j["points_ply"] = points_ply;
+    j["model_points"] = s.labels.size();
+    j["legend"] = legend;
+    j[s.is_mesh() ? "face_labels" : "point_labels"] = names;
+    print_json(j);
     return;
   }
   out() << input << ": " << labels.size() << " " << unit << " (the model saw " << s.labels.size()
         << " points)\nlabel  colour   " << unit << "\n";
   for (size_t c = 0; c < C; ++c)
     out() << model.class_names[c] << "      " << io::color_hex(io::label_color(c)) << "  " << count[c] << "\n";
-  log(globals) << "wrote " << ply << "\n";
+  log(globals) << "wrote " << ply << (s.is_mesh() ? " and " + points_ply : std::string()) << "\n";
 }
 }  // namespace
 

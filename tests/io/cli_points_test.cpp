@@ -111,6 +111,10 @@ TEST_F(CliPoints, TrainThenSegmentAndEvalASegmenter) {
   EXPECT_TRUE(contains(header, "element face " + std::to_string(faces) + "\n") &&
               contains(header, "property uchar red\n"))
       << header;
+  const std::string points_header = read_bytes(dir.file("human.points.ply")).substr(0, 300);
+  EXPECT_EQ(j["points_ply"], dir.file("human.points.ply"));
+  EXPECT_TRUE(contains(points_header, "element vertex 64\n") && contains(points_header, "property int label\n"))
+      << points_header;
 
   // A point-cloud input: all of its 200 points are labelled, though the model takes 64.
   models::points::CloudOptions o;
