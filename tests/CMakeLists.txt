@@ -43,4 +43,7 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/list_ops.py --check ${PROJECT_SOURCE_DIR}/README.md
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(docs.op_table_is_current PROPERTIES LABELS docs)
+  # The accuracy-table script of docs/results.md on made-up runs.
+  add_test(NAME scripts.accuracy_table COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/accuracy_table_test.py)
+  set_tests_properties(scripts.accuracy_table PROPERTIES LABELS docs)
 endif()
