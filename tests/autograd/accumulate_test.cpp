@@ -9,14 +9,12 @@
 #include "geograd/tensor/allocator.h"
 #include "geograd/ops/ops.h"
 
+#include "autograd/leaf.h"
+
 using namespace geograd;
+using geograd::testing::leaf;
 
 namespace {
-Tensor leaf(std::vector<double> v, Shape s) {
-  Tensor t = Tensor::from_vector(v, s);
-  t.set_requires_grad();
-  return t;
-}
 
 void expect_all(const Tensor& t, double value) {
   ASSERT_TRUE(t.defined());

@@ -1,17 +1,11 @@
 #include <gtest/gtest.h>
 
 #include "geograd/autograd/gradcheck.h"
+#include "autograd/leaf.h"
 #include "geograd/ops/ops.h"
 
 using namespace geograd;
-
-namespace {
-Tensor leaf(std::vector<double> v, Shape s) {
-  Tensor t = Tensor::from_vector(v, s);
-  t.set_requires_grad();
-  return t;
-}
-}  // namespace
+using geograd::testing::leaf;
 
 TEST(Engine, AccumulatesThroughSharedSubgraph) {
   // y = x*x + 3x uses x three times; dy/dx = 2x + 3
