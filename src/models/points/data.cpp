@@ -57,8 +57,11 @@ PointExample sample_mesh(const std::string& path, const std::vector<double>& ver
 }  // namespace
 
 PointExample load_cloud(const std::string& path, const CloudOptions& o) {
+  return load_cloud(io::read_point_cloud(path), path, o);
+}
+
+PointExample load_cloud(const io::PointCloud& cloud, const std::string& path, const CloudOptions& o) {
   check_sizes(path, o);
-  const io::PointCloud cloud = io::read_point_cloud(path);
   if (cloud.is_mesh()) {
     std::vector<int32_t> face_of;
     return sample_mesh(path, cloud.mesh.vertices, cloud.mesh.faces, o, face_of);

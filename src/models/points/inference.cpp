@@ -54,14 +54,14 @@ CloudSegmentation segment_file(PointModel& model, const std::string& path) {
   GEOGRAD_CHECK(c.task == "seg", "this model classifies point clouds; use `geograd classify`");
   CloudOptions o = options_of(model);
   o.keep_original = true;
-  const PointExample ex = load_cloud(path, o);
+  io::PointCloud input = io::read_point_cloud(path);
+  const PointExample ex = load_cloud(input, path, o);
   const Tensor probs = predict(*model.net, {&ex}, c, 1);
   CloudSegmentation s;
   s.path = path;
   s.probabilities = probs.to_vector<float>();
   s.labels = argmax_rows(probs);
   s.points.assign(ex.original_xyz.begin(), ex.original_xyz.end());
-  io::PointCloud input = io::read_point_cloud(path);
   if (input.is_mesh()) {
     s.vertices = std::move(input.mesh.vertices);
     s.faces = std::move(input.mesh.faces);

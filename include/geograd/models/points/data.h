@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "geograd/io/point_io.h"
 #include "geograd/mesh/dataset.h"
 #include "geograd/models/points/config.h"
 #include "geograd/models/points/network.h"
@@ -56,6 +57,8 @@ uint64_t file_seed(uint64_t seed, const std::string& name);
 
 // One file (mesh or point cloud) as a normalised cloud; errors name `path`.
 PointExample load_cloud(const std::string& path, const CloudOptions& options);
+// The same for a file already read (by io::read_point_cloud) from `path`.
+PointExample load_cloud(const io::PointCloud& cloud, const std::string& path, const CloudOptions& options);
 // A segmentation mesh and its .eseg file (labels minus offset, in [0, num_classes)).
 PointExample load_labelled_mesh(const std::string& mesh_path, const std::string& eseg_path, int32_t label_offset,
                                 int64_t num_classes, const CloudOptions& options);
