@@ -22,6 +22,7 @@ runs="${RUNS:-$root/runs}"
 geograd="${GEOGRAD:-$root/build/apps/geograd}"
 python="${PYTHON:-/work/venv/bin/python}"
 threads="${THREADS:-1}"
+jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 
 # JOB -> "geograd PRESET DATASET SEED" or "ref MODEL SAMPLE SEED" (SAMPLE: a
 # `geograd sample` file made on first use, named after its dataset and task).
@@ -73,7 +74,11 @@ run_ref() {  # JOB MODEL SAMPLE SEED
   fi
   [ -f "$sample" ] || "$geograd" sample --data "$data/$dataset" --task "$task" --points "$points" --seed "$4" \
     --out "$sample" >&2
-  nice -n 19 "$python" "$root/bench/peer/train_points_ref.py" --model "$2" --data "$sample" --threads "$threads" \
+  # jemalloc keeping its pages is the usual PyTorch-on-CPU tuning; it changes
+  # the speed, not the numbers.
+  local preload=()
+  [ -f "$jemalloc" ] && preload=(env LD_PRELOAD="$jemalloc" MALLOC_CONF=dirty_decay_ms:-1,muzzy_decay_ms:-1)
+  nice -n 19 "${preload[@]}" "$python" "$root/bench/peer/train_points_ref.py" --model "$2" --data "$sample" --threads "$threads" \
     --seed "$4" --checkpoint "$runs/$1.pt" "${stop_args[@]}" >> "$runs/$1.jsonl" 2>> "$runs/$1.log"
 }
 

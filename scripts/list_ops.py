@@ -57,12 +57,17 @@ def comment_above(lines, i):
     return re.sub(r"\s+", " ", " ".join(out))
 
 
+def without_empty_braces(code):
+    """`{}` (a default argument such as `then = {}`) neither opens nor closes a body."""
+    return re.sub(r"\{\s*\}", "", code)
+
+
 def block_end(lines, i):
     """Index of the line closing the brace block that opens on or after line i;
     i itself for a declaration ending in ';' before any brace."""
     depth, opened = 0, False
     for j in range(i, len(lines)):
-        code = strip_code(lines[j])
+        code = without_empty_braces(strip_code(lines[j]))
         for ch in code:
             if ch == "{":
                 depth, opened = depth + 1, True
@@ -97,7 +102,7 @@ def parse_header(path, registry_structs):
         if f and (ops_depth is None or depth < ops_depth):
             end = block_end(lines, i)
             body = "\n".join(lines[i:end + 1])
-            declared_only = "{" not in strip_code(body)
+            declared_only = "{" not in without_empty_braces(strip_code(body))
             used = None if declared_only else uses(body, registry_structs)
             functions.append((f.group(1), comment_above(lines, i), used))
             for ln in lines[i:end + 1]:

@@ -1,6 +1,7 @@
-// batch_norm, group_norm, instance_norm and layer_norm: views for Standardize
-// (normalize.h) followed by a channels-last affine.
+// batch_norm, group_norm, instance_norm and layer_norm: views for the fused
+// Normalize op (normalize.h), the affine over the last dim.
 #include "geograd/autograd/grad_mode.h"
+#include "geograd/ops/activation.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/normalize.h"
 
@@ -13,14 +14,18 @@ void check_param(const Tensor& p, int64_t C, const Tensor& x, const char* op, co
                       " must be (", C, ") ", dtype_name(x.dtype()), " for input ", x.shape().str());
 }
 
-// y * weight + bias, both (C) over the last dim of y, either may be undefined.
-Tensor affine(const Tensor& y, const Tensor& weight, const Tensor& bias, const char* op) {
-  check_param(weight, y.size(-1), y, op, "weight");
-  check_param(bias, y.size(-1), y, op, "bias");
-  Tensor out = y;
+void check_affine(const Tensor& weight, const Tensor& bias, int64_t C, const Tensor& x, const char* op) {
+  check_param(weight, C, x, op, "weight");
+  check_param(bias, C, x, op, "bias");
+}
+
+// Batch norm in eval, unfused: (x - running_mean) * inv * weight + bias, then `then`.
+Tensor eval_affine_then(const Tensor& x_hat, const Tensor& weight, const Tensor& bias, const NormEpilogue& then) {
+  Tensor out = x_hat;
   if (weight.defined()) out = out * weight;
   if (bias.defined()) out = out + bias;
-  return out;
+  if (then.residual.defined()) out = out + then.residual;
+  return then.relu ? relu(out) : out;
 }
 
 void check_rank3(const Tensor& x, const char* op) {
@@ -30,7 +35,7 @@ void check_rank3(const Tensor& x, const char* op) {
 }  // namespace
 
 Tensor batch_norm(const Tensor& x, Tensor running_mean, Tensor running_var, const Tensor& weight,
-                  const Tensor& bias, bool training, double momentum, double eps) {
+                  const Tensor& bias, bool training, double momentum, double eps, const NormEpilogue& then) {
   GEOGRAD_CHECK_SHAPE(x.defined() && (x.dim() == 2 || x.dim() == 3), "batch_norm: input must be (N, C) or (B, N, C), got ",
                       x.defined() ? x.shape().str() : "undefined");
   const int64_t C = x.size(-1), n = x.numel() / std::max<int64_t>(C, 1);
@@ -38,6 +43,7 @@ Tensor batch_norm(const Tensor& x, Tensor running_mean, Tensor running_var, cons
                       "batch_norm: give both running_mean and running_var, or neither");
   check_param(running_mean, C, x, "batch_norm", "running_mean");
   check_param(running_var, C, x, "batch_norm", "running_var");
+  check_affine(weight, bias, C, x, "batch_norm");
   const bool have_running = running_mean.defined();
   if (!training && have_running) {
     Tensor inv = running_var.clone();
@@ -45,19 +51,16 @@ Tensor batch_norm(const Tensor& x, Tensor running_mean, Tensor running_var, cons
       using T = decltype(zero);
       for (T* p = inv.data<T>(); p != inv.data<T>() + C; ++p) *p = T(1) / std::sqrt(*p + T(eps));
     });
-    return affine((x - running_mean.detach()) * inv, weight, bias, "batch_norm");
+    return eval_affine_then((x - running_mean.detach()) * inv, weight, bias, then);
   }
   GEOGRAD_CHECK_SHAPE(n > 1, "batch_norm: expected more than 1 value per channel when training, got input ",
                       x.shape().str());
-  ops::Standardize op;
-  op.v = {1, n, C, 1};
-  op.eps = eps;
   Tensor mean, var;
   if (have_running) {
-    mean = op.batch_mean = Tensor::empty(Shape{C}, x.dtype());
-    var = op.batch_var = Tensor::empty(Shape{C}, x.dtype());
+    mean = Tensor::empty(Shape{C}, x.dtype());
+    var = Tensor::empty(Shape{C}, x.dtype());
   }
-  Tensor y = record(op, x);
+  const Tensor y = normalize(x, {1, n, C, 1}, weight, bias, eps, then, mean, var);
   if (have_running) {
     const double unbiased = static_cast<double>(n) / static_cast<double>(n - 1);
     dispatch_floating(x.dtype(), "batch_norm", [&](auto zero) {
@@ -70,28 +73,32 @@ Tensor batch_norm(const Tensor& x, Tensor running_mean, Tensor running_var, cons
       }
     });
   }
-  return affine(y, weight, bias, "batch_norm");
+  return y;
 }
 
-Tensor group_norm(const Tensor& x, int64_t groups, const Tensor& weight, const Tensor& bias, double eps) {
+Tensor group_norm(const Tensor& x, int64_t groups, const Tensor& weight, const Tensor& bias, double eps,
+                  const NormEpilogue& then) {
   check_rank3(x, "group_norm");
   const int64_t C = x.size(2);
   GEOGRAD_CHECK_SHAPE(groups >= 1 && C % groups == 0, "group_norm: ", C, " channels of input ", x.shape().str(),
                       " do not split into ", groups, " groups");
-  return affine(standardize(x, {x.size(0), x.size(1), groups, C / groups}, eps), weight, bias, "group_norm");
+  check_affine(weight, bias, C, x, "group_norm");
+  return normalize(x, {x.size(0), x.size(1), groups, C / groups}, weight, bias, eps, then);
 }
 
-Tensor instance_norm(const Tensor& x, const Tensor& weight, const Tensor& bias, double eps) {
+Tensor instance_norm(const Tensor& x, const Tensor& weight, const Tensor& bias, double eps, const NormEpilogue& then) {
   check_rank3(x, "instance_norm");
   GEOGRAD_CHECK_SHAPE(x.size(1) > 1, "instance_norm: expected more than 1 point per sample, got input ",
                       x.shape().str());
-  return affine(standardize(x, {x.size(0), x.size(1), x.size(2), 1}, eps), weight, bias, "instance_norm");
+  check_affine(weight, bias, x.size(2), x, "instance_norm");
+  return normalize(x, {x.size(0), x.size(1), x.size(2), 1}, weight, bias, eps, then);
 }
 
-Tensor layer_norm(const Tensor& x, const Tensor& weight, const Tensor& bias, double eps) {
+Tensor layer_norm(const Tensor& x, const Tensor& weight, const Tensor& bias, double eps, const NormEpilogue& then) {
   GEOGRAD_CHECK_SHAPE(x.defined() && x.dim() >= 1, "layer_norm: input must have rank >= 1");
   const int64_t D = x.size(-1);
-  return affine(standardize(x, {1, 1, x.numel() / std::max<int64_t>(D, 1), D}, eps), weight, bias, "layer_norm");
+  check_affine(weight, bias, D, x, "layer_norm");
+  return normalize(x, {1, 1, x.numel() / std::max<int64_t>(D, 1), D}, weight, bias, eps, then);
 }
 
 }  // namespace geograd

@@ -64,7 +64,7 @@ TEST(GroupInstanceLayerNorm, MatchReferenceFormulas) {
   expect_near(layer_norm(x, Tensor(), Tensor()), reference(x, {-1}, 1e-5), 1e-12);
 }
 
-TEST(Standardize, Float32IsAccurateAndThreadCountIndependent) {
+TEST(Normalize, Float32IsAccurateAndThreadCountIndependent) {
   manual_seed(6);
   // A large common offset: a one-pass E[x^2] - E[x]^2 would lose the variance.
   const Tensor x = Tensor::normal({20000, 3, 8}, 1000, 1, DType::F32);
@@ -90,4 +90,59 @@ TEST(Normalize, ClearErrors) {
   EXPECT_THROW(layer_norm(x, Tensor::ones({3}), Tensor()), ShapeError);
   EXPECT_THROW(instance_norm(Tensor::zeros({4, 4})), ShapeError);
   EXPECT_THROW(standardize(x, {1, 2, 3, 5}, 1e-5), ShapeError);
+  EXPECT_THROW(instance_norm(x, Tensor(), Tensor(), 1e-5, NormEpilogue{Tensor::zeros({2, 3, 3}), true}), ShapeError);
+  EXPECT_THROW(normalize(x, {2, 3, 4, 1}, Tensor::ones({3}), Tensor(), 1e-5), ShapeError);  // 3 does not divide 4
+}
+
+namespace {
+struct FusedCase {
+  Tensor x, w, b, r, seed;
+};
+
+// Values and gradients of instance norm + affine + residual + ReLU, fused or as
+// the unfused chain of ops.
+std::vector<Tensor> run_norm_chain(FusedCase& c, bool fused) {
+  for (Tensor* t : {&c.x, &c.w, &c.b, &c.r}) t->zero_grad();
+  const Tensor y = fused ? instance_norm(c.x, c.w, c.b, 1e-5, NormEpilogue{c.r, true})
+                         : relu(standardize(c.x, {c.x.size(0), c.x.size(1), c.x.size(2), 1}, 1e-5) * c.w + c.b + c.r);
+  y.backward(c.seed);
+  return {y.detach(), c.x.grad(), c.w.grad(), c.b.grad(), c.r.grad()};
+}
+}  // namespace
+
+TEST(Normalize, FusedEpilogueMatchesTheUnfusedChainAcrossBlocks) {
+  manual_seed(7);
+  // 700 rows of 48 channels per sample: several row blocks per statistic, the last one partial.
+  FusedCase c{Tensor::normal({3, 700, 48}, 0.5, 2, DType::F32), Tensor::normal({48}, 1, 0.5, DType::F32),
+              Tensor::normal({48}, 0, 0.5, DType::F32), Tensor::normal({3, 700, 48}, 0, 1, DType::F32),
+              Tensor::normal({3, 700, 48}, 0, 1, DType::F32)};
+  for (Tensor* t : {&c.x, &c.w, &c.b, &c.r}) t->set_requires_grad();
+  const std::vector<Tensor> fused = run_norm_chain(c, true), chain = run_norm_chain(c, false);
+  const char* what[] = {"y", "dx", "dweight", "dbias", "dresidual"};
+  for (size_t i = 0; i < fused.size(); ++i) {
+    SCOPED_TRACE(what[i]);
+    // dweight / dbias sum 2100 rows: float32 rounding of the chain's own sums.
+    expect_near(fused[i], chain[i], i == 2 || i == 3 ? 2e-3 : 2e-5);
+  }
+  const int saved = num_threads();
+  set_num_threads(1);
+  const std::vector<Tensor> one = run_norm_chain(c, true);
+  set_num_threads(2);
+  const std::vector<Tensor> two = run_norm_chain(c, true);
+  set_num_threads(saved);
+  for (size_t i = 0; i < one.size(); ++i)
+    EXPECT_EQ(std::memcmp(one[i].raw_data(), two[i].raw_data(), one[i].nbytes()), 0) << what[i];
+}
+
+TEST(Normalize, NoGradKeepsNothingAndGivesTheSameValues) {
+  manual_seed(8);
+  const Tensor x = Tensor::normal({2, 50, 8}, 0, 1, DType::F32), r = Tensor::normal({2, 50, 8}, 0, 1, DType::F32);
+  const Tensor w = Tensor::normal({8}, 1, 0.5, DType::F32), b = Tensor::normal({8}, 0, 0.5, DType::F32);
+  const Tensor with_grad = group_norm(x.clone().set_requires_grad(), 4, w, b, 1e-5, NormEpilogue{r, true});
+  Tensor without;
+  {
+    NoGradGuard guard;
+    without = group_norm(x, 4, w, b, 1e-5, NormEpilogue{r, true});
+  }
+  EXPECT_EQ(std::memcmp(with_grad.raw_data(), without.raw_data(), with_grad.nbytes()), 0);
 }

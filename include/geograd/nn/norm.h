@@ -8,11 +8,20 @@
 //   InstanceNorm  x (B, N, C): per (sample, channel) over N; affine off by
 //                 default as in torch (running statistics are not supported).
 //   LayerNorm     x (..., D) over the last dim: weight, bias (D).
+// Each can end with a residual add and a ReLU inside its fused op:
+// forward(x, {residual, relu}) = relu?(norm(x) + residual).
 #include <optional>
 
 #include "geograd/nn/module.h"
+#include "geograd/ops/normalize.h"
 
 namespace geograd::nn {
+
+class NormLayer : public Layer {
+ public:
+  Tensor forward(const Tensor& x) override { return forward(x, NormEpilogue{}); }
+  virtual Tensor forward(const Tensor& x, const NormEpilogue& then) = 0;
+};
 
 struct BatchNormOptions {
   double eps = 1e-5;
@@ -23,10 +32,11 @@ struct BatchNormOptions {
   bool track_running_stats = true;  // false: batch statistics in eval too
 };
 
-class BatchNorm : public Layer {
+class BatchNorm : public NormLayer {
  public:
+  using NormLayer::forward;
   explicit BatchNorm(int64_t num_features, const BatchNormOptions& options = {});
-  Tensor forward(const Tensor& x) override;
+  Tensor forward(const Tensor& x, const NormEpilogue& then) override;
 
   int64_t num_features;
   BatchNormOptions options;
@@ -34,30 +44,33 @@ class BatchNorm : public Layer {
   Tensor running_mean, running_var, num_batches_tracked;        // undefined without tracking
 };
 
-class GroupNorm : public Layer {
+class GroupNorm : public NormLayer {
  public:
+  using NormLayer::forward;
   GroupNorm(int64_t num_groups, int64_t num_channels, double eps = 1e-5, bool affine = true);
-  Tensor forward(const Tensor& x) override;
+  Tensor forward(const Tensor& x, const NormEpilogue& then) override;
 
   int64_t num_groups, num_channels;
   double eps;
   Tensor weight, bias;
 };
 
-class InstanceNorm : public Layer {
+class InstanceNorm : public NormLayer {
  public:
+  using NormLayer::forward;
   explicit InstanceNorm(int64_t num_features, double eps = 1e-5, bool affine = false);
-  Tensor forward(const Tensor& x) override;
+  Tensor forward(const Tensor& x, const NormEpilogue& then) override;
 
   int64_t num_features;
   double eps;
   Tensor weight, bias;
 };
 
-class LayerNorm : public Layer {
+class LayerNorm : public NormLayer {
  public:
+  using NormLayer::forward;
   explicit LayerNorm(int64_t normalized_size, double eps = 1e-5, bool elementwise_affine = true);
-  Tensor forward(const Tensor& x) override;
+  Tensor forward(const Tensor& x, const NormEpilogue& then) override;
 
   int64_t normalized_size;
   double eps;

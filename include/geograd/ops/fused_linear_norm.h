@@ -1,8 +1,8 @@
 #pragma once
 // linear_norm_act: the per-point layer of PointNet / PointNet++ / DGCNN heads,
 //   y = act(BatchNorm(x W^T + b))       (W undefined: y = act(BatchNorm(x)))
-// as one op. Unfused, the chain Linear, Standardize, Mul, Add, ReLU keeps three
-// (rows, O) tensors per layer for backward and makes five passes over memory;
+// as one op. Unfused, Linear then the fused Normalize keep three (rows, O)
+// tensors per layer for backward (z, x_hat, y) and pass over z four times;
 // this op keeps one (the pre-norm z; the output mask is recomputed from it) and
 // computes the statistics in one pass next to the GEMM.
 //

@@ -1,48 +1,71 @@
 #pragma once
-// Normalisation layers, all expressed through one fused op, Standardize, plus a
-// broadcast affine (x * weight + bias over the last dim, channels-last):
+// Normalisation layers, all expressed through one fused op, Normalize:
 //
-//   Standardize views a contiguous x as (P, A, C, B) and, for each (p, c),
-//   normalises the A*B elements x[p, :, c, :] to x_hat = (x - mean) / sqrt(var + eps)
-//   (biased variance). The four layers are choices of the view:
+//   y = act(x_hat * weight + bias + residual),   x_hat = (x - mean) / sqrt(var + eps)
+//
+// where x is viewed as (P, A, C, B) and each (p, c) normalises its A*B elements
+// x[p, :, c, :] (biased variance); weight / bias run over the C*B elements of a
+// row (the last dim for the layers below), and weight, bias, residual (x's
+// shape) and the ReLU are each optional. The four layers are choices of the view
+// (each ends with its `then`, a residual add and / or a ReLU, inside the op):
 //     batch_norm    x (..., C)     P = 1, A = numel / C, C,      B = 1
 //     instance_norm x (B, N, C)    P = B, A = N,         C,      B = 1
 //     group_norm    x (B, N, C)    P = B, A = N,         groups, B = C / groups
 //     layer_norm    x (..., D)     P = 1, A = 1,         rows,   B = D
-//   The kernel walks x in memory order (rows of C*B contiguous elements, one
-//   accumulator per statistic), so the channels-last layouts need no permuted
-//   copy even though a statistic's elements are strided. Sums are in double.
+// Unfused, norm -> affine -> add -> ReLU makes about ten passes over memory and
+// keeps four tensors for backward; Normalize makes four passes forward and two
+// backward, and keeps x_hat (and y, which the next layer holds anyway).
+// The kernel walks x in memory order in blocks of whole rows, with one double
+// accumulator per element of a row (vectorised), and sums the blocks in a fixed
+// order, so the result does not depend on the thread count.
 #include <vector>
 
 #include "geograd/ops/record.h"
+#include "geograd/tensor/shape.h"
 
 namespace geograd {
+
+// What follows the normalisation inside the fused op: y = relu?(norm(x) + residual).
+struct NormEpilogue {
+  Tensor residual;  // x's shape, or undefined
+  bool relu = false;
+};
+
 namespace ops {
 
 struct NormView {
   int64_t P = 1, A = 1, C = 1, B = 1;
 };
 
-// x: (P, A, C, B) as NormView (any shape of that numel) -> x_hat, same shape.
-// Backward (per statistic, n = A * B): dx = invstd * (g - mean(g) - x_hat * mean(g * x_hat)).
-struct Standardize {
-  static constexpr const char* name = "standardize";
+// x: (P, A, C, B) as NormView (any shape of that numel); weight, bias: C*B
+// values or undefined; residual: x's shape or undefined -> y, x's shape.
+// Backward (per statistic, n = A * B, gh = relu'(y) * g * weight):
+//   dx = invstd * (gh - mean(gh) - x_hat * mean(gh * x_hat)).
+struct Normalize {
+  static constexpr const char* name = "normalize";
   NormView v;
   double eps = 1e-5;
+  bool relu = false;
+  bool keep = true;              // save for backward (false under no-grad)
   Tensor batch_mean, batch_var;  // optional outputs (P * C): set by the caller, filled by forward
-  Tensor xhat, invstd;           // saved
-  Tensor forward(const Tensor& x);
+  // saved
+  Tensor xhat, invstd, weight, y;
+  int64_t affine_size = 1;  // values in weight / bias
+  Shape bias_shape;
+  bool has_bias = false, has_residual = false;
+  Tensor forward(const Tensor& x, const Tensor& w, const Tensor& b, const Tensor& residual);
   std::vector<Tensor> backward(const Tensor& g, Needs n);
 };
 
 }  // namespace ops
 
-// The fused op itself (x_hat, no affine).
-inline Tensor standardize(const Tensor& x, const ops::NormView& v, double eps) {
-  ops::Standardize op;
-  op.v = v, op.eps = eps;
-  return record(op, x);
-}
+// The fused op without affine or epilogue: x_hat.
+Tensor standardize(const Tensor& x, const ops::NormView& v, double eps);
+// The whole fused op (see above); batch_mean / batch_var (P * C values), when
+// given, receive the statistics.
+Tensor normalize(const Tensor& x, const ops::NormView& v, const Tensor& weight, const Tensor& bias, double eps,
+                 const NormEpilogue& then = {}, const Tensor& batch_mean = Tensor(),
+                 const Tensor& batch_var = Tensor());
 
 // x: (N, C) or (B, N, C), statistics per channel (last dim) over all other dims.
 // Training (or no running stats given): batch statistics, and running_mean /
@@ -50,15 +73,18 @@ inline Tensor standardize(const Tensor& x, const ops::NormView& v, double eps) {
 // r = (1 - momentum) * r + momentum * s, with the unbiased batch variance.
 // Eval: the running statistics. weight / bias (C) may be undefined.
 Tensor batch_norm(const Tensor& x, Tensor running_mean, Tensor running_var, const Tensor& weight,
-                  const Tensor& bias, bool training, double momentum = 0.1, double eps = 1e-5);
+                  const Tensor& bias, bool training, double momentum = 0.1, double eps = 1e-5,
+                  const NormEpilogue& then = {});
 // x: (B, N, C), statistics per (sample, group of C / groups channels) over N and
 // the group's channels; weight / bias (C) may be undefined.
-Tensor group_norm(const Tensor& x, int64_t groups, const Tensor& weight, const Tensor& bias, double eps = 1e-5);
+Tensor group_norm(const Tensor& x, int64_t groups, const Tensor& weight, const Tensor& bias, double eps = 1e-5,
+                  const NormEpilogue& then = {});
 // x: (B, N, C), statistics per (sample, channel) over N; weight / bias (C) may be
 // undefined (torch's InstanceNorm default is affine = False).
 Tensor instance_norm(const Tensor& x, const Tensor& weight = Tensor(), const Tensor& bias = Tensor(),
-                     double eps = 1e-5);
+                     double eps = 1e-5, const NormEpilogue& then = {});
 // x: (..., D), statistics per row over the last dim; weight / bias (D) may be undefined.
-Tensor layer_norm(const Tensor& x, const Tensor& weight, const Tensor& bias, double eps = 1e-5);
+Tensor layer_norm(const Tensor& x, const Tensor& weight, const Tensor& bias, double eps = 1e-5,
+                  const NormEpilogue& then = {});
 
 }  // namespace geograd

@@ -13,7 +13,7 @@ constexpr double kInitGain = 0.02;
 Tensor residual_blocks(Tensor x1, const Tensor& gemm, const nn::ModuleList& convs) {
   for (size_t j = 0; j < convs.size(); ++j) {
     const Tensor x2 = convs.at<MeshConvLayer>(j)->forward(x1, gemm);
-    x1 = relu(instance_norm(x2) + x1);
+    x1 = instance_norm(x2, Tensor(), Tensor(), 1e-5, NormEpilogue{x1, true});
   }
   return x1;
 }
@@ -59,7 +59,8 @@ DownConv::DownConv(int64_t in_channels, int64_t out_channels, int blocks) {
 }
 
 Tensor DownConv::forward(const Tensor& x, const Tensor& gemm) const {
-  return residual_blocks(relu(instance_norm(conv1_->forward(x, gemm))), gemm, *conv2_);
+  const Tensor x1 = instance_norm(conv1_->forward(x, gemm), Tensor(), Tensor(), 1e-5, NormEpilogue{Tensor(), true});
+  return residual_blocks(x1, gemm, *conv2_);
 }
 
 UpConv::UpConv(int64_t in_channels, int64_t out_channels, int blocks, bool transfer_data)

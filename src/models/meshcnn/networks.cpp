@@ -15,7 +15,7 @@ MeshClassifier::MeshClassifier(NetConfig config) : MeshNetwork(std::move(config)
   for (size_t i = 0; i < c.ncf.size(); ++i) {
     const std::string idx = std::to_string(i);
     convs_.push_back(register_module("conv" + idx, std::make_shared<MResConv>(in, c.ncf[i], c.resblocks)));
-    std::shared_ptr<nn::Layer> norm;
+    std::shared_ptr<nn::NormLayer> norm;
     if (c.norm == NormKind::Group) norm = std::make_shared<nn::GroupNorm>(c.num_groups, c.ncf[i]);
     if (c.norm == NormKind::Batch) norm = std::make_shared<nn::BatchNorm>(c.ncf[i]);
     if (norm) register_module("norm" + idx, norm);
@@ -34,8 +34,8 @@ Tensor MeshClassifier::forward(const Tensor& input, const std::vector<mesh::Mesh
   const mesh::PoolOptions pool_opt{config_.pool_mode};
   for (size_t i = 0; i < convs_.size(); ++i) {
     x = convs_[i]->forward(x, mesh::gemm_table(level, x.size(1)));
-    if (norms_[i]) x = norms_[i]->forward(x);
-    mesh::PoolResult pooled = mesh::mesh_pool(relu(x), level, config_.pool_res[i], pool_opt);
+    x = norms_[i] ? norms_[i]->forward(x, NormEpilogue{Tensor(), true}) : relu(x);
+    mesh::PoolResult pooled = mesh::mesh_pool(x, level, config_.pool_res[i], pool_opt);
     x = pooled.x;
     level = std::move(pooled.meshes);
   }

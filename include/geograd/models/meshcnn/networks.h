@@ -35,7 +35,7 @@ class MeshClassifier : public MeshNetwork {
 
  private:
   std::vector<std::shared_ptr<MResConv>> convs_;
-  std::vector<std::shared_ptr<nn::Layer>> norms_;  // null for NormKind::None
+  std::vector<std::shared_ptr<nn::NormLayer>> norms_;  // null for NormKind::None
   std::shared_ptr<nn::Linear> fc1_, fc2_;
 };
 
