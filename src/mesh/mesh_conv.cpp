@@ -78,7 +78,8 @@ struct Ring {
         d(n[3] < 0 ? zero : xm + n[3] * C) {}
 };
 
-// s: rows [r0, r1) of one mesh as 5C-wide rows, s[(r - r0) * 5C + c * 5 + k].
+// s: rows [r0, r1) of one mesh as 5C-wide rows, tap-major:
+// s[(r - r0) * 5C + k * C + c], so every tap is a contiguous vector of channels.
 // xm: the mesh's (E, C) features, nm: its (E, 4) neighbours.
 template <class T>
 void gather_block(const T* xm, const int32_t* nm, const T* zero, int64_t C, int64_t r0, int64_t r1, T* s) {
@@ -86,12 +87,13 @@ void gather_block(const T* xm, const int32_t* nm, const T* zero, int64_t C, int6
     const Ring<T> n(xm, nm + 4 * r, zero, C);
     const T* xe = xm + r * C;
     T* o = s + (r - r0) * kTaps * C;
-    for (int64_t c = 0; c < C; ++c, o += kTaps) {
-      o[0] = xe[c];
-      o[1] = n.a[c] + n.c[c];
-      o[2] = n.b[c] + n.d[c];
-      o[3] = std::abs(n.a[c] - n.c[c]);
-      o[4] = std::abs(n.b[c] - n.d[c]);
+    T *o1 = o + C, *o2 = o + 2 * C, *o3 = o + 3 * C, *o4 = o + 4 * C;
+    std::copy(xe, xe + C, o);
+    for (int64_t c = 0; c < C; ++c) {
+      o1[c] = n.a[c] + n.c[c];
+      o2[c] = n.b[c] + n.d[c];
+      o3[c] = std::abs(n.a[c] - n.c[c]);
+      o4[c] = std::abs(n.b[c] - n.d[c]);
     }
   }
 }
@@ -101,29 +103,44 @@ T sign(T v) {
   return static_cast<T>((v > T(0)) - (v < T(0)));
 }
 
+// to += plus + sign(u - v) * q over C channels (minus: - sign(u - v) * q).
+template <class T>
+void add_abs_share(T* to, const T* plus, const T* q, const T* u, const T* v, T side, int64_t C) {
+  for (int64_t c = 0; c < C; ++c) to[c] += plus[c] + side * sign(u[c] - v[c]) * q[c];
+}
+
 // dxm (E, C) += what rows [r0, r1) send back, given ds, the gradient of their
-// 5C-wide rows. A missing neighbour's share goes to `sink` and is dropped.
+// 5C-wide rows. A missing neighbour's share goes to `sink` and is dropped. Each
+// destination row is its own loop, so rows that coincide (the sink) stay exact.
 template <class T>
 void scatter_block(const T* xm, const int32_t* nm, const T* zero, int64_t C, int64_t r0, int64_t r1, const T* ds,
                    T* dxm, T* sink) {
   for (int64_t r = r0; r < r1; ++r) {
     const int32_t* nr = nm + 4 * r;
     const Ring<T> n(xm, nr, zero, C);
-    T* de = dxm + r * C;
-    T* da = nr[0] < 0 ? sink : dxm + nr[0] * C;
-    T* db = nr[1] < 0 ? sink : dxm + nr[1] * C;
-    T* dc = nr[2] < 0 ? sink : dxm + nr[2] * C;
-    T* dd = nr[3] < 0 ? sink : dxm + nr[3] * C;
     const T* q = ds + (r - r0) * kTaps * C;
-    for (int64_t c = 0; c < C; ++c, q += kTaps) {
-      const T ac = sign(n.a[c] - n.c[c]) * q[3], bd = sign(n.b[c] - n.d[c]) * q[4];
-      de[c] += q[0];
-      da[c] += q[1] + ac;
-      dc[c] += q[1] - ac;
-      db[c] += q[2] + bd;
-      dd[c] += q[2] - bd;
-    }
+    const T *q1 = q + C, *q2 = q + 2 * C, *q3 = q + 3 * C, *q4 = q + 4 * C;
+    T* de = dxm + r * C;
+    for (int64_t c = 0; c < C; ++c) de[c] += q[c];
+    add_abs_share(nr[0] < 0 ? sink : dxm + nr[0] * C, q1, q3, n.a, n.c, T(1), C);
+    add_abs_share(nr[2] < 0 ? sink : dxm + nr[2] * C, q1, q3, n.a, n.c, T(-1), C);
+    add_abs_share(nr[1] < 0 ? sink : dxm + nr[1] * C, q2, q4, n.b, n.d, T(1), C);
+    add_abs_share(nr[3] < 0 ? sink : dxm + nr[3] * C, q2, q4, n.b, n.d, T(-1), C);
   }
+}
+
+// The weight's columns between the reference's order (c * 5 + k) and the
+// blocks' tap-major order (k * C + c): to_taps picks w[o][c * 5 + k] into
+// out[o][k * C + c]; !to_taps is the inverse.
+template <class T>
+void permute_taps(const T* w, T* out, int64_t O, int64_t C, bool to_taps) {
+  for (int64_t o = 0; o < O; ++o)
+    for (int64_t c = 0; c < C; ++c)
+      for (int64_t k = 0; k < kTaps; ++k) {
+        const int64_t ref = o * kTaps * C + c * kTaps + k, tap = o * kTaps * C + k * C + c;
+        if (to_taps) out[tap] = w[ref];
+        else out[ref] = w[tap];
+      }
 }
 
 }  // namespace
@@ -136,7 +153,9 @@ Tensor MeshConv::forward(const Tensor& input, const Tensor& neighbours, const Te
   dispatch_floating(x.dtype(), name, [&](auto zero_value) {
     using T = decltype(zero_value);
     const T* px = x.data<T>();
-    const T* pw = w.data<T>();
+    std::vector<T> w_taps(static_cast<size_t>(d.O * d.K));
+    permute_taps(w.data<T>(), w_taps.data(), d.O, d.C, true);
+    const T* pw = w_taps.data();
     const T* pb = has_bias ? bias.data<T>() : nullptr;
     const int32_t* pn = gemm.data<int32_t>();
     T* po = out.data<T>();
@@ -165,7 +184,9 @@ std::vector<Tensor> MeshConv::backward(const Tensor& g, Needs need) {
   dispatch_floating(x.dtype(), name, [&](auto zero_value) {
     using T = decltype(zero_value);
     const T* px = x.data<T>();
-    const T* pw = w.data<T>();
+    std::vector<T> w_taps(static_cast<size_t>(d.O * d.K));
+    permute_taps(w.data<T>(), w_taps.data(), d.O, d.C, true);
+    const T* pw = w_taps.data();
     const T* pg = g.data<T>();
     const int32_t* pn = gemm.data<int32_t>();
     if (want_x) gx = Tensor::zeros(x.shape(), x.dtype());
@@ -216,7 +237,11 @@ std::vector<Tensor> MeshConv::backward(const Tensor& g, Needs need) {
       });
       return out;
     };
-    if (want_w) gw = reduce(part_w, w.shape());
+    if (want_w) {
+      const Tensor taps = reduce(part_w, w.shape());
+      gw = Tensor::empty(w.shape(), x.dtype());
+      permute_taps(taps.data<T>(), gw.data<T>(), d.O, d.C, false);
+    }
     if (want_b) gb = reduce(part_b, Shape{d.O});
   });
   return {gx, Tensor(), gw, gb};

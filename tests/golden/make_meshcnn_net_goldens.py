@@ -2,7 +2,7 @@
 """Writes tests/golden/data/meshcnn_{classifier,segmenter}.safetensors: whole
 small MeshCNN networks run by the reference implementation itself
 (ranahanocka/MeshCNN's MeshConvNet / MeshEncoderDecoder, Mesh, MeshConv,
-MeshPool, MeshUnpool, in float32), for tests/golden/meshcnn_net_golden_test.cpp.
+MeshPool, MeshUnpool, in float64), for tests/golden/meshcnn_net_golden_test.cpp.
 CI never runs this.
 
   classifier: ncf [16, 32], pool_res [600, 450], 1 residual block, GroupNorm
@@ -14,7 +14,10 @@ CI never runs this.
       rows deliberately differ from the reference's (see mesh/mesh_conv.h), and
       the U-Net's instance norm would carry that difference to every edge.
 Both run in training mode (BatchNorm uses batch statistics). Weights are drawn
-here (seeded), not the reference's init, so every parameter matters.
+here (seeded), not the reference's init, so every parameter matters. float64:
+the U-Net's gradients are ill-conditioned enough (instance norms over few
+distinct values) that float32 results agree only to ~1e-3 unless both sides
+happen to sum in the same order; in float64 any correct order agrees to ~1e-10.
 
   x (B, E, 5)             the reference's raw input features (channels-last, zero padded)
   labels                  int64: (B,) classes or (B, E) edge labels, -1 = ignored
@@ -73,7 +76,7 @@ def load_meshes(tmp, paths, hold_history):
 def padded_features(meshes, rows):
     x = torch.zeros(len(meshes), 5, rows)
     for b, m in enumerate(meshes):
-        x[b, :, : m.edges_count] = torch.from_numpy(m.features).float()
+        x[b, :, : m.edges_count] = torch.from_numpy(m.features).double()
     return x
 
 
@@ -94,7 +97,8 @@ def draw_weights(net, gen):
         for m in net.modules():
             for pname, p in m.named_parameters(recurse=False):
                 scale_of_norm = isinstance(m, norms) and pname == "weight"
-                p.copy_((1 if scale_of_norm else 0) + (0.2 if scale_of_norm else 0.3) * torch.randn(p.shape, generator=gen))
+                p.copy_((1 if scale_of_norm else 0) + (0.2 if scale_of_norm else 0.3) *
+                   torch.randn(p.shape, generator=gen, dtype=torch.float32))
 
 
 def geograd_name(name, n_up=0):
@@ -144,6 +148,7 @@ def segmenter(c):
 
 
 def main():
+    torch.set_default_dtype(torch.float64)
     cls = run_reference(CLASSIFIER, classifier, False, lambda spec, c: torch.tensor(spec["labels"]),
                         torch.nn.functional.cross_entropy)
     seg = run_reference(SEGMENTER, segmenter, True, lambda spec, c: edge_labels(spec["meshes"], c["ninput_edges"]),

@@ -1,6 +1,6 @@
 // Golden tests of whole MeshCNN networks against the reference implementation
 // itself (tests/golden/make_meshcnn_net_goldens.py ran ranahanocka/MeshCNN's
-// MeshConvNet and MeshEncoderDecoder in float32, training mode, on real SHREC and
+// MeshConvNet and MeshEncoderDecoder in float64, training mode, on real SHREC and
 // human_seg meshes): geograd prepares the same meshes, computes the same input
 // features, and with the same weights reproduces the logits, the loss, every
 // parameter gradient and the norm running statistics — through two MResConv +
@@ -54,10 +54,12 @@ TEST_P(MeshcnnNetGolden, TrainingStepMatchesReference) {
     std::copy(prepared.features.begin(), prepared.features.end(), features.begin() + meshes.size() * E * 5);
     meshes.push_back(mesh::make_topology(prepared.mesh));
   }
-  // Our parity-mode features are the reference's input (float32 in the file).
+  // Our parity-mode features are the reference's input (computed in float32 by
+  // both: they agree to float32 rounding).
   golden::expect_close(Tensor::from_vector(features, x_ref.shape()), x_ref, 1e-6, "input features");
 
   auto net = models::meshcnn::make_network(config);
+  net->to(DType::F64);
   // Parameters only (the buffers in the file are the values after the step).
   const nn::LoadResult loaded = net->load_state(golden::with_prefix(file, "param."), /*strict=*/false);
   EXPECT_TRUE(loaded.unexpected.empty()) << "the file has parameters the model lacks: " << loaded.unexpected[0];
@@ -68,9 +70,11 @@ TEST_P(MeshcnnNetGolden, TrainingStepMatchesReference) {
   ce.ignore_index = -1;
   const Tensor loss = cross_entropy(logits, file.tensors.at("labels").to(DType::I32), ce);
   loss.backward();
-  // float32 on both sides; the two implementations sum in different orders
-  // (measured: at most 3e-6 of each tensor's largest magnitude).
-  const double rtol = 1e-5;
+  // float64 on both sides. In float32 the U-Net's gradients are ill-conditioned
+  // (the reference in float32 against itself in float64: 1e-2 of their largest
+  // magnitude), so only an implementation summing in PyTorch's exact order would
+  // match there; in float64 they agree to better than 1e-12.
+  const double rtol = 1e-10;
   golden::expect_close(logits, file.tensors.at("logits"), rtol, "logits");
   golden::expect_close(loss, file.tensors.at("loss"), rtol, "loss");
   golden::expect_model_matches(*net, file, rtol, "grad.", "buffer.");

@@ -12,6 +12,9 @@
 // 0's features instead, a deliberate difference: garbage that depends on
 // another edge has no place in a padded row.
 //
+// Inside, a block's 5C-wide rows are tap-major ([e | a+c | b+d | |a-c| | |b-d|],
+// C channels each; the weight's columns are permuted to match once per call), so
+// the gather and the scatter work on whole vectors of channels.
 // Backward recomputes the 5C-wide rows block by block rather than keeping them
 // (they would be 5x the input); d|u|/du is sign(u), 0 at 0. Deterministic: fixed
 // blocks, the dX scatter runs serially within a mesh (meshes in parallel), and
