@@ -89,6 +89,7 @@ void gather_block(const T* xm, const int32_t* nm, const T* zero, int64_t C, int6
     T* o = s + (r - r0) * kTaps * C;
     T *o1 = o + C, *o2 = o + 2 * C, *o3 = o + 3 * C, *o4 = o + 4 * C;
     std::copy(xe, xe + C, o);
+#pragma omp simd  // s is scratch: it aliases no input row
     for (int64_t c = 0; c < C; ++c) {
       o1[c] = n.a[c] + n.c[c];
       o2[c] = n.b[c] + n.d[c];
@@ -106,6 +107,7 @@ T sign(T v) {
 // to += plus + sign(u - v) * q over C channels (minus: - sign(u - v) * q).
 template <class T>
 void add_abs_share(T* to, const T* plus, const T* q, const T* u, const T* v, T side, int64_t C) {
+#pragma omp simd  // `to` is a row of dX: it aliases neither the rows of x nor the scratch
   for (int64_t c = 0; c < C; ++c) to[c] += plus[c] + side * sign(u[c] - v[c]) * q[c];
 }
 
@@ -121,6 +123,7 @@ void scatter_block(const T* xm, const int32_t* nm, const T* zero, int64_t C, int
     const T* q = ds + (r - r0) * kTaps * C;
     const T *q1 = q + C, *q2 = q + 2 * C, *q3 = q + 3 * C, *q4 = q + 4 * C;
     T* de = dxm + r * C;
+#pragma omp simd
     for (int64_t c = 0; c < C; ++c) de[c] += q[c];
     add_abs_share(nr[0] < 0 ? sink : dxm + nr[0] * C, q1, q3, n.a, n.c, T(1), C);
     add_abs_share(nr[2] < 0 ? sink : dxm + nr[2] * C, q1, q3, n.a, n.c, T(-1), C);
