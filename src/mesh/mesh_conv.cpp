@@ -13,8 +13,9 @@ constexpr int64_t kTaps = 5;
 // Rows per block: the 5C-wide block stays near L2 size. Fixed by the shapes
 // alone, so results do not depend on the thread count.
 constexpr int64_t kBlockBytes = int64_t{1} << 19;
-// Backward sums dW over at most this many groups of meshes, one partial each.
-constexpr int64_t kMaxGroups = 16;
+// Backward sums dW over at most this many groups of meshes, one partial each
+// (more groups: more parallelism, but every partial is zeroed and summed).
+constexpr int64_t kMaxGroups = 4;
 // Multiply-adds a parallel chunk needs to pay for waking a thread.
 constexpr double kMinChunkWork = 1 << 21;
 
