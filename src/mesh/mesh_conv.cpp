@@ -164,6 +164,7 @@ Tensor MeshConv::forward(const Tensor& input, const Tensor& neighbours, const Te
     const int32_t* pn = gemm.data<int32_t>();
     T* po = out.data<T>();
     const std::vector<T> zero(static_cast<size_t>(d.C), T(0));
+    const kernels::SharedB<T> wt(true, d.K, d.O, pw, d.K, std::min(d.rows, d.E));  // op(B) = W^T
     const double block_work = static_cast<double>(std::min(d.rows, d.E)) * d.K * d.O;
     parallel_for(d.B * d.blocks, grain_for(block_work), [&](int64_t i0, int64_t i1) {
       T* s = scratch<T>(0, d.rows * d.K);
@@ -173,7 +174,7 @@ Tensor MeshConv::forward(const Tensor& input, const Tensor& neighbours, const Te
         gather_block(px + b * d.E * d.C, pn + b * d.E * 4, zero.data(), d.C, r0, r1, s);
         if (pb)
           for (int64_t r = 0; r < r1 - r0; ++r) std::copy(pb, pb + d.O, om + r * d.O);
-        kernels::gemm<T>(false, true, r1 - r0, d.O, d.K, T(1), s, d.K, pw, d.K, pb ? T(1) : T(0), om, d.O);
+        wt.gemm(false, r1 - r0, T(1), s, d.K, pb ? T(1) : T(0), om, d.O);
       }
     });
   });
@@ -197,6 +198,7 @@ std::vector<Tensor> MeshConv::backward(const Tensor& g, Needs need) {
     Tensor part_w = want_w ? Tensor::zeros(Shape{groups, d.O, d.K}, x.dtype()) : Tensor();
     Tensor part_b = want_b ? Tensor::zeros(Shape{groups, d.O}, x.dtype()) : Tensor();
     const std::vector<T> zero(static_cast<size_t>(d.C), T(0));
+    const kernels::SharedB<T> wb(false, d.O, d.K, pw, d.K, std::min(d.rows, d.E));
     const double group_work = 2.0 * d.B / groups * d.E * d.K * d.O;
     parallel_for(groups, grain_for(group_work), [&](int64_t g0, int64_t g1) {
       T* s = scratch<T>(0, d.rows * d.K);
@@ -219,7 +221,7 @@ std::vector<Tensor> MeshConv::backward(const Tensor& g, Needs need) {
               for (int64_t r = 0; r < n; ++r)
                 for (int64_t o = 0; o < d.O; ++o) dbias[o] += gm[r * d.O + o];
             if (want_x) {  // dS = G W, then back through the symmetric functions
-              kernels::gemm<T>(false, false, n, d.K, d.O, T(1), gm, d.O, pw, d.K, T(0), ds, d.K);
+              wb.gemm(false, n, T(1), gm, d.O, T(0), ds, d.K);
               scatter_block(xm, nm, zero.data(), d.C, r0, r1, ds, gx.data<T>() + b * d.E * d.C, sink);
             }
           }

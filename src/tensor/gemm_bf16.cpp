@@ -106,6 +106,29 @@ void gemm_bf16(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, floa
 #endif
 }
 
+void Bf16PackedB::Free::operator()(uint16_t* p) const { std::free(p); }
+
+Bf16PackedB::Bf16PackedB(bool trans_b, int64_t k, int64_t n, const float* b, int64_t ldb) : k_(k), n_(n) {
+  check_available("Bf16PackedB");
+  GEOGRAD_CHECK(k >= 1 && n >= 1 && ldb >= (trans_b ? k : n), "Bf16PackedB: bad shape k=", k, " n=", n, " ldb=", ldb);
+#ifndef GEOGRAD_NO_AMX
+  const int64_t bytes = (amx::packed_b_elems(k, n) * 2 + 63) / 64 * 64;
+  tiles_.reset(static_cast<uint16_t*>(std::aligned_alloc(64, static_cast<size_t>(bytes))));
+  if (!tiles_) amx::out_of_memory(bytes);
+  amx::pack_b_whole(trans_b, b, ldb, k, n, tiles_.get());
+#endif
+}
+
+void gemm_bf16(bool trans_a, int64_t m, float alpha, const float* a, int64_t lda, const Bf16PackedB& b, float beta,
+               float* c, int64_t ldc) {
+  GEOGRAD_CHECK(m >= 0 && lda >= (trans_a ? m : b.k()) && ldc >= b.n(), "gemm_bf16: bad shape m=", m, " lda=", lda,
+                " ldc=", ldc, " for packed B ", b.k(), " x ", b.n());
+  if (m == 0) return;
+#ifndef GEOGRAD_NO_AMX
+  amx::gemm(trans_a, false, m, b.n(), b.k(), alpha, a, lda, nullptr, 0, beta, c, ldc, b.tiles());
+#endif
+}
+
 void round_to_bf16(const float* x, uint16_t* y, int64_t n) {
   check_available("round_to_bf16");
 #ifndef GEOGRAD_NO_AMX

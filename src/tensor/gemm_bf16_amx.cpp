@@ -291,17 +291,44 @@ bool request_tile_permission() {
   return syscall(SYS_arch_prctl, kArchReqXcompPerm, kXfeatureXtiledata) == 0;
 }
 
+namespace {
+// How op(B) is cut: k blocks of kb (a multiple of 32), column panels of nc. A
+// function of (k, n) alone, so B can be packed once for products of any m.
+struct BBlocking {
+  int64_t kb, nc, k_blocks, n_panels;
+  BBlocking(int64_t k, int64_t n) {
+    const int64_t max_blocks = (round_up(k, 32) + kMaxKB - 1) / kMaxKB;
+    kb = round_up((k + max_blocks - 1) / max_blocks, 32);
+    nc = clamp64(kBPanelBytes / (2 * kb) / 32 * 32, 32, round_up(n, 32));
+    k_blocks = (k + kb - 1) / kb;
+    n_panels = (n + nc - 1) / nc;
+  }
+  int64_t panel_offset(int64_t pc, int64_t jc) const { return (pc / kb * n_panels + jc / nc) * nc * kb; }
+};
+}  // namespace
+
+int64_t packed_b_elems(int64_t k, int64_t n) {
+  const BBlocking bb(k, n);
+  return bb.k_blocks * bb.n_panels * bb.nc * bb.kb;
+}
+
+void pack_b_whole(bool trans_b, const float* b, int64_t ldb, int64_t k, int64_t n, uint16_t* dst) {
+  const BBlocking bb(k, n);
+  for (int64_t pc = 0; pc < k; pc += bb.kb)
+    for (int64_t jc = 0; jc < n; jc += bb.nc)
+      pack_b(trans_b, b, ldb, jc, min64(n, jc + bb.nc), pc, min64(k, pc + bb.kb), dst + bb.panel_offset(pc, jc));
+}
+
 void gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, float alpha, const float* a, int64_t lda,
-          const float* b, int64_t ldb, float beta, float* c, int64_t ldc) {
+          const float* b, int64_t ldb, float beta, float* c, int64_t ldc, const uint16_t* packed_b) {
   configure_tiles();
-  const int64_t k_blocks = (round_up(k, 32) + kMaxKB - 1) / kMaxKB;
-  const int64_t kb = round_up((k + k_blocks - 1) / k_blocks, 32);
-  const int64_t nc = clamp64(kBPanelBytes / (2 * kb) / 32 * 32, 32, round_up(n, 32));
+  const BBlocking bb(k, n);
+  const int64_t kb = bb.kb, nc = bb.nc;
   // All of op(A)'s rows packed once per k block when that fits in L2 beside the B
   // panel (short A: weight gradients, MLP layers), else one row panel at a time.
   const bool a_whole = round_up(m, 32) * kb * 2 <= kAWholeBytes;
   const int64_t mc = a_whole ? round_up(m, 32) : clamp64(kAPanelBytes / (2 * kb) / 32 * 32, 32, round_up(m, 32));
-  uint16_t* bp = b_space.get(nc * kb);
+  uint16_t* bp = packed_b ? nullptr : b_space.get(nc * kb);
   uint16_t* ap = a_space.get(mc * kb);
   for (int64_t pc = 0; pc < k; pc += kb) {
     const int64_t p_end = min64(k, pc + kb), k_tiles = round_up(p_end - pc, 32) / 32;
@@ -310,7 +337,8 @@ void gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, float alp
     if (a_whole) pack_a(trans_a, a, lda, 0, m, pc, p_end, ap);
     for (int64_t jc = 0; jc < n; jc += nc) {
       const int64_t j_end = min64(n, jc + nc);
-      pack_b(trans_b, b, ldb, jc, j_end, pc, p_end, bp);
+      const uint16_t* panel = packed_b ? packed_b + bb.panel_offset(pc, jc) : bp;
+      if (!packed_b) pack_b(trans_b, b, ldb, jc, j_end, pc, p_end, bp);
       for (int64_t ic = 0; ic < m; ic += mc) {
         const int64_t i_end = min64(m, ic + mc);
         if (!a_whole) pack_a(trans_a, a, lda, ic, i_end, pc, p_end, ap);
@@ -321,7 +349,7 @@ void gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, float alp
           Store s{false, false, alpha, first ? beta : 1.f};
           if (alpha == 1.f && (!first || beta == 0.f || beta == 1.f)) s = {!(first && beta == 0.f), true, 1.f, 1.f};
           for (int64_t jr = jc; jr < j_end; jr += 32) {
-            const uint16_t* bs = bp + (jr - jc) / 16 * strip + kt0 * kTile;
+            const uint16_t* bs = panel + (jr - jc) / 16 * strip + kt0 * kTile;
             for (int64_t ir = ic; ir < i_end; ir += 32) {
               block_32x32(ap + (ir - ic) / 16 * strip + kt0 * kTile, bs, strip, kt1 - kt0, c + ir * ldc + jr, ldc,
                           min64(32, i_end - ir), min64(32, j_end - jr), s);

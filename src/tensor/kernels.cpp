@@ -177,6 +177,29 @@ template void gemm<float>(bool, bool, int64_t, int64_t, int64_t, float, const fl
 template void gemm<double>(bool, bool, int64_t, int64_t, int64_t, double, const double*, int64_t,
                            const double*, int64_t, double, double*, int64_t);
 
+template <class T>
+SharedB<T>::SharedB(bool trans_b, int64_t k, int64_t n, const T* b, int64_t ldb, int64_t typical_m)
+    : trans_b_(trans_b), k_(k), n_(n), ldb_(ldb), b_(b) {
+  if constexpr (std::is_same_v<T, float>) {
+    if (use_bf16_gemm(typical_m, n, k)) packed_ = std::make_shared<const Bf16PackedB>(trans_b, k, n, b, ldb);
+  }
+}
+
+template <class T>
+void SharedB<T>::gemm(bool trans_a, int64_t m, T alpha, const T* a, int64_t lda, T beta, T* c, int64_t ldc) const {
+  if (!omp_in_parallel_region() && num_threads() > 1) {
+    kernels::gemm<T>(trans_a, trans_b_, m, n_, k_, alpha, a, lda, b_, ldb_, beta, c, ldc);
+    return;
+  }
+  if constexpr (std::is_same_v<T, float>) {
+    if (packed_ && use_bf16_gemm(m, n_, k_)) return gemm_bf16(trans_a, m, alpha, a, lda, *packed_, beta, c, ldc);
+  }
+  gemm_serial(trans_a, trans_b_, m, n_, k_, alpha, a, lda, b_, ldb_, beta, c, ldc);
+}
+
+template class SharedB<float>;
+template class SharedB<double>;
+
 Tensor permute_copy(const Tensor& x, const std::vector<int>& perm) {
   const Shape& xs = x.shape();
   const int r = xs.rank();

@@ -310,3 +310,50 @@ TEST(MatmulPrecision, SmallProductsStayFp32) {
   set_matmul_precision(MatmulPrecision::fp32);
   EXPECT_FALSE(use_bf16_gemm(256, 256, 256));
 }
+
+TEST(GemmBf16, PackedBGivesTheSameBitsAsPackingPerCall) {
+  SKIP_WITHOUT_AMX();
+  // Several column panels and k blocks (k = 2500), odd edges, both transposes of B
+  // and of A, beta 0 and 1, and one packed B used by products of different m.
+  uint64_t seed = 300;
+  struct Shape3 {
+    int64_t k, n;
+  };
+  for (const Shape3 kn : {Shape3{70, 33}, Shape3{1280, 256}, Shape3{2500, 40}, Shape3{300, 1300}})
+    for (bool tb : {false, true}) {
+      Rng rng(seed++);
+      const Stored b(tb ? kn.n : kn.k, tb ? kn.k : kn.n, 3, rng);
+      const Bf16PackedB packed(tb, kn.k, kn.n, b.v.data(), b.ld);
+      for (int64_t m : {17, 100})
+        for (bool ta : {false, true})
+          for (float beta : {0.f, 1.f}) {
+            const Stored a(ta ? kn.k : m, ta ? m : kn.k, 1, rng), c0(m, kn.n, 0, rng);
+            std::vector<float> want = c0.v, got = c0.v;
+            gemm_bf16(ta, tb, m, kn.n, kn.k, 1.f, a.v.data(), a.ld, b.v.data(), b.ld, beta, want.data(), kn.n);
+            gemm_bf16(ta, m, 1.f, a.v.data(), a.ld, packed, beta, got.data(), kn.n);
+            ASSERT_EQ(std::memcmp(want.data(), got.data(), want.size() * sizeof(float)), 0)
+                << "k " << kn.k << " n " << kn.n << " m " << m << " ta " << ta << " tb " << tb << " beta " << beta;
+          }
+    }
+}
+
+TEST(MatmulPrecision, SharedBMatchesGemmInEitherPrecision) {
+  PrecisionScope scope;
+  set_num_threads(1);  // serial: gemm packs per call, SharedB once
+  Rng rng(14);
+  const int64_t k = 320, n = 64;
+  const Stored b(n, k, 0, rng);  // op(B) = B^T, as MeshConv's weight
+  for (MatmulPrecision p : {MatmulPrecision::fp32, MatmulPrecision::bf16}) {
+    if (p == MatmulPrecision::bf16 && !bf16_gemm_available()) continue;
+    set_matmul_precision(p);
+    const kernels::SharedB<float> shared(true, k, n, b.v.data(), k, 100);
+    for (int64_t m : {8, 100, 257}) {  // 8 rows: below the bf16 kernel's minimum, fp32 either way
+      const Stored a(m, k, 0, rng);
+      std::vector<float> want(m * n), got(m * n);
+      kernels::gemm<float>(false, true, m, n, k, 1.f, a.v.data(), k, b.v.data(), k, 0.f, want.data(), n);
+      shared.gemm(false, m, 1.f, a.v.data(), k, 0.f, got.data(), n);
+      EXPECT_EQ(std::memcmp(want.data(), got.data(), want.size() * sizeof(float)), 0)
+          << "m " << m << (p == MatmulPrecision::bf16 ? " bf16" : " fp32");
+    }
+  }
+}

@@ -9,6 +9,7 @@
 // in the AMX dot product's result. Training with it is the usual mixed-precision
 // trade; float64 GEMMs never change.
 #include <cstdint>
+#include <memory>
 
 namespace geograd {
 
@@ -33,6 +34,29 @@ bool use_bf16_gemm(int64_t m, int64_t n, int64_t k);
 // matrices). beta == 0 never reads C. Throws geograd::Error if !bf16_gemm_available().
 void gemm_bf16(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, float alpha, const float* a,
                int64_t lda, const float* b, int64_t ldb, float beta, float* c, int64_t ldc);
+
+// op(B) (k x n, the conventions of gemm_bf16) rounded to bfloat16 and laid out in
+// tiles once, for several products with different A (a layer's weight, used by
+// every block of rows): gemm_bf16 with it skips packing B. It copies B: later
+// changes to b do not reach it. Throws geograd::Error if !bf16_gemm_available().
+class Bf16PackedB {
+ public:
+  Bf16PackedB(bool trans_b, int64_t k, int64_t n, const float* b, int64_t ldb);
+  int64_t k() const { return k_; }
+  int64_t n() const { return n_; }
+  const uint16_t* tiles() const { return tiles_.get(); }
+
+ private:
+  struct Free {
+    void operator()(uint16_t* p) const;
+  };
+  int64_t k_, n_;
+  std::unique_ptr<uint16_t, Free> tiles_;
+};
+
+// C = alpha * op(A) * B + beta * C with B packed beforehand (op(A) m x b.k()).
+void gemm_bf16(bool trans_a, int64_t m, float alpha, const float* a, int64_t lda, const Bf16PackedB& b, float beta,
+               float* c, int64_t ldc);
 
 // y[i] = bfloat16 bits of x[i], rounded exactly as gemm_bf16 rounds its inputs.
 // Throws geograd::Error if !bf16_gemm_available().

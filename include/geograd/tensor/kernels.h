@@ -3,8 +3,10 @@
 // forward and backward passes from these.
 #include <cmath>
 #include <cstdint>
+#include <memory>
 
 #include "geograd/core/parallel.h"
+#include "geograd/tensor/gemm_bf16.h"
 #include "geograd/tensor/tensor.h"
 
 namespace geograd::kernels {
@@ -92,6 +94,28 @@ extern template void gemm<float>(bool, bool, int64_t, int64_t, int64_t, float, c
                                  const float*, int64_t, float, float*, int64_t);
 extern template void gemm<double>(bool, bool, int64_t, int64_t, int64_t, double, const double*, int64_t,
                                   const double*, int64_t, double, double*, int64_t);
+
+// op(B) shared by many products with different A (a layer's weight, used by every
+// block of rows). In bf16 matmul precision it is rounded and laid out in AMX tiles
+// once (Bf16PackedB) instead of once per product; the results are those of gemm.
+// b must outlive this object and not change while it is used.
+template <class T>
+class SharedB {
+ public:
+  // typical_m: the rows of the products to come (whether bf16 pays off).
+  SharedB(bool trans_b, int64_t k, int64_t n, const T* b, int64_t ldb, int64_t typical_m);
+  // C = alpha * op(A) * op(B) + beta * C with op(A) m x k, as gemm (serial inside
+  // a parallel region; outside one gemm may split it across threads, repacking B).
+  void gemm(bool trans_a, int64_t m, T alpha, const T* a, int64_t lda, T beta, T* c, int64_t ldc) const;
+
+ private:
+  bool trans_b_;
+  int64_t k_, n_, ldb_;
+  const T* b_;
+  std::shared_ptr<const Bf16PackedB> packed_;  // float in bf16 precision only
+};
+extern template class SharedB<float>;
+extern template class SharedB<double>;
 
 // Copy of x with its dims reordered: out.shape[i] = x.shape[perm[i]].
 Tensor permute_copy(const Tensor& x, const std::vector<int>& perm);
