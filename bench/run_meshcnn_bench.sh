@@ -36,7 +36,9 @@ for alloc in default jemalloc; do
     fi
   done
 done
-echo "geograd" >&2
+echo "geograd (float32, then bf16 matmul precision)" >&2
 GEOGRAD_NUM_THREADS=2 GEOGRAD_MESHCNN_BENCH_DATA=$work/data "$build/bench/meshcnn_bench" \
   --benchmark_format=json > "$work/geograd.json"
-"$PY" "$here/peer/meshcnn_table.py" "$out" "$work/geograd.json"
+GEOGRAD_MATMUL_PRECISION=bf16 GEOGRAD_NUM_THREADS=2 GEOGRAD_MESHCNN_BENCH_DATA=$work/data "$build/bench/meshcnn_bench" \
+  --benchmark_filter='train|inference' --benchmark_format=json > "$work/geograd-bf16.json"
+"$PY" "$here/peer/meshcnn_table.py" "$out" "$work/geograd.json" "$work/geograd-bf16.json"

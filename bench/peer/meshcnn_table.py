@@ -1,8 +1,9 @@
 """Markdown table of the MeshCNN side-by-side run (bench/run_meshcnn_bench.sh).
 
-usage: python meshcnn_table.py REFERENCE.jsonl GEOGRAD.json
+usage: python meshcnn_table.py REFERENCE.jsonl GEOGRAD.json [GEOGRAD_BF16.json]
 REFERENCE.jsonl: lines from ../shared/bench/peers/bench_meshcnn.py with an "alloc"
-field added; GEOGRAD.json: Google Benchmark JSON of bench/meshcnn_bench.
+field added; GEOGRAD.json: Google Benchmark JSON of bench/meshcnn_bench (float32);
+GEOGRAD_BF16.json: the same with GEOGRAD_MATMUL_PRECISION=bf16 (extra columns).
 """
 import json
 import os
@@ -37,23 +38,34 @@ def ours(path):
     return out
 
 
-def main():
-    ref, geo = reference(sys.argv[1]), ours(sys.argv[2])
+def speedup(ref_ms, ms):
+    return "-" if ms is None or ref_ms is None else f"{ref_ms / ms:.1f}x"
+
+
+def table(ref_path, geo_path, bf16_path=None):
+    ref, geo = reference(ref_path), ours(geo_path)
+    bf16 = ours(bf16_path) if bf16_path else None
     rows = [("cls_train_step", "training step, cls (750 edges, batch 16)"),
             ("seg_train_step", "training step, seg U-Net (2280 edges, batch 12)"),
             ("cls_inference", "inference per mesh, cls (batch 16)"),
             ("seg_inference", "inference per mesh, seg (batch 12)"),
             ("prep_750", "preprocessing per mesh, 750 edges"),
             ("prep_2250", "preprocessing per mesh, 2250 edges")]
-    print("| workload | reference ms (as installed) | reference ms (jemalloc) | geograd ms | "
-          "speed-up vs jemalloc | other cores busy (geograd run) |")
-    print("|---|---|---|---|---|---|")
+    head = "| workload | reference ms (as installed) | reference ms (jemalloc) | geograd fp32 ms | speed-up vs jemalloc |"
+    if bf16 is not None:
+        head += " geograd bf16 ms | speed-up vs jemalloc |"
+    lines = [head + " other cores busy (geograd runs) |", "|---" * (head.count("|")) + "|"]
     for key, label in rows:
         d, j = ref.get((key, "default")), ref.get((key, "jemalloc"))
         g, noise = geo.get(key, (None, 0))
-        speed = "-" if g is None or j is None else f"{j / g:.1f}x"
-        print(f"| {label} | {fmt(d)} | {fmt(j)} | {fmt(g)} | {speed} | {noise:.2f} |")
+        row = f"| {label} | {fmt(d)} | {fmt(j)} | {fmt(g)} | {speedup(j, g)} |"
+        if bf16 is not None:
+            b, noise_b = bf16.get(key, (None, 0))
+            row += f" {fmt(b)} | {speedup(j, b)} |"
+            noise = max(noise, noise_b)
+        lines.append(row + f" {noise:.2f} |")
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":
-    main()
+    print(table(*sys.argv[1:4]))

@@ -14,6 +14,7 @@ from contextlib import redirect_stdout
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import bench_results  # noqa: E402
+import meshcnn_table  # noqa: E402
 import points_table  # noqa: E402
 
 
@@ -39,6 +40,29 @@ class BenchResultsTest(unittest.TestCase):
         self.assertEqual(bench_results.fmt(None), "-")
         self.assertEqual(bench_results.fmt(12.345), "12.3")
         self.assertEqual(bench_results.fmt(12345.6), "12346")
+
+
+class MeshcnnTableTest(unittest.TestCase):
+    def write(self, suffix, text):
+        f = tempfile.NamedTemporaryFile("w", suffix=suffix, delete=False)
+        self.addCleanup(os.unlink, f.name)
+        f.write(text)
+        f.close()
+        return f.name
+
+    def test_fp32_and_bf16_columns_against_the_jemalloc_reference(self):
+        ref = self.write(".jsonl", "\n".join(json.dumps(r) for r in [
+            {"alloc": "default", "mode": "train", "workload": "meshcnn_cls", "median_ms": 1500.0},
+            {"alloc": "jemalloc", "mode": "train", "workload": "meshcnn_cls", "median_ms": 1200.0}]) + "\n")
+        fp32 = self.write(".json", json.dumps(gbench("BM_meshcnn_cls_train_step", 300.0, 0.01)))
+        bf16 = self.write(".json", json.dumps(gbench("BM_meshcnn_cls_train_step", 100.0, 0.03)))
+        lines = meshcnn_table.table(ref, fp32, bf16).splitlines()
+        self.assertEqual(len({line.count("|") for line in lines}), 1, "every row has the header's columns")
+        row = next(line for line in lines if line.startswith("| training step, cls"))
+        self.assertEqual([c.strip() for c in row.split("|")[1:-1]],
+                         ["training step, cls (750 edges, batch 16)", "1500", "1200", "300", "4.0x", "100", "12.0x",
+                          "0.03"])
+        self.assertNotIn("bf16", meshcnn_table.table(ref, fp32).splitlines()[0])
 
 
 class PointsTableTest(unittest.TestCase):
