@@ -24,11 +24,13 @@ python="${PYTHON:-/work/venv/bin/python}"
 threads="${THREADS:-1}"
 jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 
-# JOB -> "geograd PRESET DATASET SEED" or "ref MODEL SAMPLE SEED" (SAMPLE: a
-# `geograd sample` file made on first use, named after its dataset and task).
+# JOB -> "geograd PRESET DATASET SEED [PRECISION]" or "ref MODEL SAMPLE SEED"
+# (SAMPLE: a `geograd sample` file made on first use, named after its dataset and
+# task; PRECISION: geograd's --precision, fp32 when absent).
 job_spec() {
   case "$1" in
     meshcnn-shrec16)        echo "geograd shrec_16 shrec_16 1" ;;
+    meshcnn-shrec16-bf16)   echo "geograd shrec_16 shrec_16 1 bf16" ;;
     meshcnn-human-seg)      echo "geograd human_seg human_seg 0" ;;
     meshcnn-coseg-vases)    echo "geograd coseg_vases coseg_vases 0" ;;
     meshcnn-coseg-chairs)   echo "geograd coseg_chairs coseg_chairs 0" ;;
@@ -44,18 +46,18 @@ job_spec() {
     *) return 1 ;;
   esac
 }
-jobs_list="meshcnn-shrec16 meshcnn-human-seg meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-aliens
+jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-aliens
 pointnet-cls-shrec16 dgcnn-cls-shrec16 pointnet2-cls-shrec16 pointnet2-seg-human dgcnn-seg-human
 ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-pointnet2-cls-shrec16"
 
 stop_args=()
 [ -n "${STOP_AFTER:-}" ] && stop_args=(--stop-after "$STOP_AFTER")
 
-run_geograd() {  # JOB PRESET DATASET SEED
-  local out="$runs/$1.safetensors" resume=()
+run_geograd() {  # JOB PRESET DATASET SEED [PRECISION]
+  local out="$runs/$1.safetensors" resume=() precision=(--precision "${5:-fp32}")
   [ -f "$runs/$1.last.safetensors" ] && resume=(--resume "$runs/$1.last.safetensors")
   local status=0
-  nice -n 19 "$geograd" --threads "$threads" train --preset "$2" --data "$data/$3" --out "$out" --seed "$4" \
+  nice -n 19 "$geograd" --threads "$threads" "${precision[@]}" train --preset "$2" --data "$data/$3" --out "$out" --seed "$4" \
     "${resume[@]}" "${stop_args[@]}" 2>> "$runs/$1.log" || status=$?
   if [ "$status" -ne 0 ] && tail -n 1 "$runs/$1.log" | grep -q "nothing to train"; then
     echo "$1: finished earlier" >&2
@@ -93,7 +95,7 @@ done
 [ -x "$geograd" ] || { echo "accuracy_runs: no $geograd (bash scripts/demo.sh builds it; or set GEOGRAD)" >&2; exit 1; }
 mkdir -p "$runs"
 for job in "$@"; do
-  read -r kind a b seed <<< "$(job_spec "$job")"
-  echo "$job: $(date -u '+%Y-%m-%d %H:%M UTC') $kind $a on $b, seed $seed" | tee -a "$runs/$job.log" >&2
-  if [ "$kind" = geograd ]; then run_geograd "$job" "$a" "$b" "$seed"; else run_ref "$job" "$a" "$b" "$seed"; fi
+  read -r kind a b seed precision <<< "$(job_spec "$job")"
+  echo "$job: $(date -u '+%Y-%m-%d %H:%M UTC') $kind $a on $b, seed $seed ${precision:-}" | tee -a "$runs/$job.log" >&2
+  if [ "$kind" = geograd ]; then run_geograd "$job" "$a" "$b" "$seed" "${precision:-}"; else run_ref "$job" "$a" "$b" "$seed"; fi
 done
