@@ -1,8 +1,5 @@
 // batch_norm, group_norm, instance_norm and layer_norm: views for the fused
 // Normalize op (normalize.h), the affine over the last dim.
-#include "geograd/autograd/grad_mode.h"
-#include "geograd/ops/activation.h"
-#include "geograd/ops/elementwise.h"
 #include "geograd/ops/normalize.h"
 
 namespace geograd {
@@ -17,15 +14,6 @@ void check_param(const Tensor& p, int64_t C, const Tensor& x, const char* op, co
 void check_affine(const Tensor& weight, const Tensor& bias, int64_t C, const Tensor& x, const char* op) {
   check_param(weight, C, x, op, "weight");
   check_param(bias, C, x, op, "bias");
-}
-
-// Batch norm in eval, unfused: (x - running_mean) * inv * weight + bias, then `then`.
-Tensor eval_affine_then(const Tensor& x_hat, const Tensor& weight, const Tensor& bias, const NormEpilogue& then) {
-  Tensor out = x_hat;
-  if (weight.defined()) out = out * weight;
-  if (bias.defined()) out = out + bias;
-  if (then.residual.defined()) out = out + then.residual;
-  return then.relu ? relu(out) : out;
 }
 
 void check_rank3(const Tensor& x, const char* op) {
@@ -45,14 +33,8 @@ Tensor batch_norm(const Tensor& x, Tensor running_mean, Tensor running_var, cons
   check_param(running_var, C, x, "batch_norm", "running_var");
   check_affine(weight, bias, C, x, "batch_norm");
   const bool have_running = running_mean.defined();
-  if (!training && have_running) {
-    Tensor inv = running_var.clone();
-    dispatch_floating(inv.dtype(), "batch_norm", [&](auto zero) {
-      using T = decltype(zero);
-      for (T* p = inv.data<T>(); p != inv.data<T>() + C; ++p) *p = T(1) / std::sqrt(*p + T(eps));
-    });
-    return eval_affine_then((x - running_mean.detach()) * inv, weight, bias, then);
-  }
+  if (!training && have_running)
+    return normalize(x, {1, n, C, 1}, weight, bias, eps, then, {running_mean.detach(), running_var.detach(), true});
   GEOGRAD_CHECK_SHAPE(n > 1, "batch_norm: expected more than 1 value per channel when training, got input ",
                       x.shape().str());
   Tensor mean, var;
@@ -60,7 +42,7 @@ Tensor batch_norm(const Tensor& x, Tensor running_mean, Tensor running_var, cons
     mean = Tensor::empty(Shape{C}, x.dtype());
     var = Tensor::empty(Shape{C}, x.dtype());
   }
-  const Tensor y = normalize(x, {1, n, C, 1}, weight, bias, eps, then, mean, var);
+  const Tensor y = normalize(x, {1, n, C, 1}, weight, bias, eps, then, {mean, var, false});
   if (have_running) {
     const double unbiased = static_cast<double>(n) / static_cast<double>(n - 1);
     dispatch_floating(x.dtype(), "batch_norm", [&](auto zero) {

@@ -50,6 +50,48 @@ struct AffineIndex {
   }
 };
 
+// Per statistic, the mean and the biased variance of x. Per block and element of
+// a row: the mean and the sum of squared deviations over the block's rows (two
+// sweeps of a block that stays in cache), then combined per statistic, blocks in
+// order (Chan et al.'s pairwise update).
+template <class T>
+void batch_statistics(const Blocks& bl, const T* px, std::vector<double>& mean, std::vector<double>& var) {
+  const int64_t W = bl.W;
+  std::vector<double> part_mean(bl.count * W), part_m2(bl.count * W);
+  for_blocks(bl, [&](int64_t k) {
+    double *mu = &part_mean[k * W], *m2 = &part_m2[k * W];
+    std::fill(mu, mu + W, 0.0), std::fill(m2, m2 + W, 0.0);
+    const T* x0 = px + bl.row0(k) * W;
+    for (int64_t a = 0; a < bl.rows(k); ++a) {
+      const T* xr = x0 + a * W;
+#pragma omp simd
+      for (int64_t j = 0; j < W; ++j) mu[j] += xr[j];
+    }
+    const double inv_rows = 1.0 / static_cast<double>(bl.rows(k));
+    for (int64_t j = 0; j < W; ++j) mu[j] *= inv_rows;
+    for (int64_t a = 0; a < bl.rows(k); ++a) {
+      const T* xr = x0 + a * W;
+#pragma omp simd
+      for (int64_t j = 0; j < W; ++j) {
+        const double d = xr[j] - mu[j];
+        m2[j] += d * d;
+      }
+    }
+  });
+  std::vector<double> count(mean.size(), 0.0), sq(mean.size(), 0.0);
+  std::fill(mean.begin(), mean.end(), 0.0);
+  for (int64_t k = 0; k < bl.count; ++k)
+    for (int64_t j = 0; j < W; ++j) {
+      const int64_t s = bl.stat(k, j);
+      const double nb = static_cast<double>(bl.rows(k)), na = count[s], nt = na + nb;
+      const double delta = part_mean[k * W + j] - mean[s];
+      mean[s] += delta * nb / nt;
+      sq[s] += part_m2[k * W + j] + delta * delta * na * nb / nt;
+      count[s] = nt;
+    }
+  for (size_t s = 0; s < mean.size(); ++s) var[s] = count[s] > 0 ? sq[s] / count[s] : 0.0;
+}
+
 void check_out_param(const Tensor& t, int64_t n, DType dtype, const char* what) {
   GEOGRAD_CHECK_SHAPE(!t.defined() || (t.numel() == n && t.dtype() == dtype), "normalize: ", what, " ",
                       t.shape().str(), " ", dtype_name(t.dtype()), " must hold ", n, " ", dtype_name(dtype),
@@ -81,6 +123,9 @@ Tensor Normalize::forward(const Tensor& x, const Tensor& w, const Tensor& b, con
   const int64_t S = v.P * v.C;
   check_out_param(batch_mean, S, x.dtype(), "batch_mean");
   check_out_param(batch_var, S, x.dtype(), "batch_var");
+  GEOGRAD_CHECK_SHAPE(given_mean.defined() == given_var.defined(), "normalize: give both given_mean and given_var");
+  check_out_param(given_mean, S, x.dtype(), "given_mean");
+  check_out_param(given_var, S, x.dtype(), "given_var");
   const bool plain = !w.defined() && !b.defined() && !residual.defined() && !relu;
   Tensor out = Tensor::empty(x.shape(), x.dtype());
   Tensor hat = plain || !keep ? Tensor() : Tensor::empty(x.shape(), x.dtype());
@@ -97,46 +142,17 @@ Tensor Normalize::forward(const Tensor& x, const Tensor& w, const Tensor& b, con
     T* ph = hat.defined() ? hat.data<T>() : py;
     T* pinv = invstd.data<T>();
     const int64_t W = bl.W;
-    const double n = static_cast<double>(std::max<int64_t>(1, v.A * v.B));
-    // Per block and element of a row: the mean and the sum of squared deviations
-    // over the block's rows (two sweeps of a block that stays in cache), then
-    // combined per statistic, blocks in order (Chan et al.'s pairwise update).
-    std::vector<double> part_mean(bl.count * W), part_m2(bl.count * W);
-    for_blocks(bl, [&](int64_t k) {
-      double *mu = &part_mean[k * W], *m2 = &part_m2[k * W];
-      std::fill(mu, mu + W, 0.0), std::fill(m2, m2 + W, 0.0);
-      const T* x0 = px + bl.row0(k) * W;
-      for (int64_t a = 0; a < bl.rows(k); ++a) {
-        const T* xr = x0 + a * W;
-#pragma omp simd
-        for (int64_t j = 0; j < W; ++j) mu[j] += xr[j];
-      }
-      const double inv_rows = 1.0 / static_cast<double>(bl.rows(k));
-      for (int64_t j = 0; j < W; ++j) mu[j] *= inv_rows;
-      for (int64_t a = 0; a < bl.rows(k); ++a) {
-        const T* xr = x0 + a * W;
-#pragma omp simd
-        for (int64_t j = 0; j < W; ++j) {
-          const double d = xr[j] - mu[j];
-          m2[j] += d * d;
-        }
-      }
-    });
-    std::vector<double> count(S, 0.0), mean(S, 0.0), sq(S, 0.0);
-    for (int64_t k = 0; k < bl.count; ++k)
-      for (int64_t j = 0; j < W; ++j) {
-        const int64_t s = bl.stat(k, j);
-        const double nb = static_cast<double>(bl.rows(k)), na = count[s], nt = na + nb;
-        const double delta = part_mean[k * W + j] - mean[s];
-        mean[s] += delta * nb / nt;
-        sq[s] += part_m2[k * W + j] + delta * delta * na * nb / nt;
-        count[s] = nt;
-      }
+    std::vector<double> mean(S), var(S);
+    if (given_mean.defined()) {
+      for (int64_t s = 0; s < S; ++s)
+        mean[s] = given_mean.data<T>()[s], var[s] = given_var.data<T>()[s];
+    } else {
+      batch_statistics(bl, px, mean, var);
+    }
     for (int64_t s = 0; s < S; ++s) {
-      const double var = sq[s] / n;
-      pinv[s] = static_cast<T>(1.0 / std::sqrt(var + eps));
+      pinv[s] = static_cast<T>(1.0 / std::sqrt(var[s] + eps));
       if (batch_mean.defined()) batch_mean.data<T>()[s] = static_cast<T>(mean[s]);
-      if (batch_var.defined()) batch_var.data<T>()[s] = static_cast<T>(var);
+      if (batch_var.defined()) batch_var.data<T>()[s] = static_cast<T>(var[s]);
     }
     for_blocks(bl, [&](int64_t k) {
       std::vector<T> m(W), is(W), sc(W, T(1)), sh(W, T(0)), no_residual(pr ? 0 : W, T(0));
@@ -182,6 +198,7 @@ std::vector<Tensor> Normalize::backward(const Tensor& g, Needs needs) {
   const int64_t K = affine_size;
   const bool need_dw = weight.defined() && needs[1], need_db = has_bias && needs[2];
   const bool need_dr = has_residual && needs[3];
+  const bool fixed_stats = given_mean.defined();
   const AffineIndex ai{K, W, v.A == 1};
   Tensor gx = Tensor::empty(g.shape(), g.dtype());
   Tensor gw = need_dw ? Tensor::zeros(weight.shape(), g.dtype()) : Tensor();
@@ -220,8 +237,8 @@ std::vector<Tensor> Normalize::backward(const Tensor& g, Needs needs) {
       for (int64_t j = 0; j < W; ++j) {
         const int64_t i = ai(bl, k, j), s = bl.stat(k, j);
         const double wj = pw ? pw[i] : 1.0, a1 = sum_g[k * W + j], a2 = sum_gh[k * W + j];
-        sg[s] += wj * a1, sgh[s] += wj * a2;
         db[i] += a1, dw[i] += a2;
+        if (!fixed_stats) sg[s] += wj * a1, sgh[s] += wj * a2;  // given statistics are constants
       }
     if (need_dw) std::transform(dw.begin(), dw.end(), gw.data<T>(), [](double d) { return static_cast<T>(d); });
     if (need_db) std::transform(db.begin(), db.end(), gb.data<T>(), [](double d) { return static_cast<T>(d); });
@@ -249,10 +266,11 @@ std::vector<Tensor> Normalize::backward(const Tensor& g, Needs needs) {
 namespace geograd {
 
 Tensor normalize(const Tensor& x, const ops::NormView& v, const Tensor& weight, const Tensor& bias, double eps,
-                 const NormEpilogue& then, const Tensor& batch_mean, const Tensor& batch_var) {
+                 const NormEpilogue& then, const NormStats& stats) {
   ops::Normalize op;
   op.v = v, op.eps = eps, op.relu = then.relu;
-  op.batch_mean = batch_mean, op.batch_var = batch_var;
+  (stats.given ? op.given_mean : op.batch_mean) = stats.mean;
+  (stats.given ? op.given_var : op.batch_var) = stats.var;
   op.keep = grad_enabled() && (x.requires_grad() || (weight.defined() && weight.requires_grad()) ||
                                (bias.defined() && bias.requires_grad()) ||
                                (then.residual.defined() && then.residual.requires_grad()));

@@ -40,7 +40,8 @@ struct NormView {
 // x: (P, A, C, B) as NormView (any shape of that numel); weight, bias: C*B
 // values or undefined; residual: x's shape or undefined -> y, x's shape.
 // Backward (per statistic, n = A * B, gh = relu'(y) * g * weight):
-//   dx = invstd * (gh - mean(gh) - x_hat * mean(gh * x_hat)).
+//   dx = invstd * (gh - mean(gh) - x_hat * mean(gh * x_hat)),
+// or dx = invstd * gh with given (constant) statistics.
 struct Normalize {
   static constexpr const char* name = "normalize";
   NormView v;
@@ -48,6 +49,7 @@ struct Normalize {
   bool relu = false;
   bool keep = true;              // save for backward (false under no-grad)
   Tensor batch_mean, batch_var;  // optional outputs (P * C): set by the caller, filled by forward
+  Tensor given_mean, given_var;  // optional (P * C): normalise with these constants instead (eval)
   // saved
   Tensor xhat, invstd, weight, y;
   int64_t affine_size = 1;  // values in weight / bias
@@ -61,11 +63,17 @@ struct Normalize {
 
 // The fused op without affine or epilogue: x_hat.
 Tensor standardize(const Tensor& x, const ops::NormView& v, double eps);
-// The whole fused op (see above); batch_mean / batch_var (P * C values), when
-// given, receive the statistics.
+// The statistics of normalize, P * C values each: receive the batch's (given =
+// false; either may be undefined), or are the constants to use (given = true,
+// both defined: batch norm in eval).
+struct NormStats {
+  Tensor mean, var;
+  bool given = false;
+};
+
+// The whole fused op (see above).
 Tensor normalize(const Tensor& x, const ops::NormView& v, const Tensor& weight, const Tensor& bias, double eps,
-                 const NormEpilogue& then = {}, const Tensor& batch_mean = Tensor(),
-                 const Tensor& batch_var = Tensor());
+                 const NormEpilogue& then = {}, const NormStats& stats = {});
 
 // x: (N, C) or (B, N, C), statistics per channel (last dim) over all other dims.
 // Training (or no running stats given): batch statistics, and running_mean /
