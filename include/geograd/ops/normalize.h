@@ -4,9 +4,9 @@
 //   y = act(x_hat * weight + bias + residual),   x_hat = (x - mean) / sqrt(var + eps)
 //
 // where x is viewed as (P, A, C, B) and each (p, c) normalises its A*B elements
-// x[p, :, c, :] (biased variance); weight / bias run over the C*B elements of a
-// row (the last dim for the layers below), and weight, bias, residual (x's
-// shape) and the ReLU are each optional. The four layers are choices of the view
+// x[p, :, c, :] (biased variance); element i of x takes weight[i % K] and
+// bias[i % K], K dividing the row of C*B (K is the last dim for the layers
+// below), and weight, bias, residual (x's shape) and the ReLU are each optional. The four layers are choices of the view
 // (each ends with its `then`, a residual add and / or a ReLU, inside the op):
 //     batch_norm    x (..., C)     P = 1, A = numel / C, C,      B = 1
 //     instance_norm x (B, N, C)    P = B, A = N,         C,      B = 1
@@ -37,8 +37,8 @@ struct NormView {
   int64_t P = 1, A = 1, C = 1, B = 1;
 };
 
-// x: (P, A, C, B) as NormView (any shape of that numel); weight, bias: C*B
-// values or undefined; residual: x's shape or undefined -> y, x's shape.
+// x: (P, A, C, B) as NormView (any shape of that numel); weight, bias: K values
+// (K divides C*B) or undefined; residual: x's shape or undefined -> y, x's shape.
 // Backward (per statistic, n = A * B, gh = relu'(y) * g * weight):
 //   dx = invstd * (gh - mean(gh) - x_hat * mean(gh * x_hat)),
 // or dx = invstd * gh with given (constant) statistics.
