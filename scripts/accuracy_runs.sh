@@ -3,6 +3,7 @@
 # resumable across sessions (a run continued later gives the same result as one
 # uninterrupted run):
 #   bash scripts/accuracy_runs.sh JOB...      run (or continue) the jobs one after another
+#   PARALLEL=2 bash scripts/accuracy_runs.sh JOB...   ... two at a time (one core each)
 #   bash scripts/accuracy_runs.sh list        the job names
 #   python3 scripts/accuracy_table.py RUNS    best / final epoch of every job so far
 # geograd jobs write RUNS/JOB.{safetensors,last.safetensors,metrics.jsonl,curves.svg}
@@ -11,7 +12,8 @@
 # RUNS/JOB.jsonl and continue from RUNS/JOB.pt. A finished job is skipped.
 # Environment: DATA (default ../shared/data), RUNS (default runs/), GEOGRAD
 # (default build/apps/geograd, e.g. from scripts/demo.sh), THREADS (default 1 per
-# job), STOP_AFTER (end each job after this epoch of its schedule), PYTHON and
+# job), PARALLEL (jobs at a time, default 1), STOP_AFTER (end each job after this
+# epoch of its schedule), PYTHON and
 # DGCNN_SRC / POINTNET_SRC / POINTNET2_SRC for the reference jobs
 # (bench/peer/setup_point_refs.sh).
 set -euo pipefail
@@ -94,6 +96,11 @@ for job in "$@"; do
 done
 [ -x "$geograd" ] || { echo "accuracy_runs: no $geograd (bash scripts/demo.sh builds it; or set GEOGRAD)" >&2; exit 1; }
 mkdir -p "$runs"
+if [ "${PARALLEL:-1}" -gt 1 ] && [ $# -gt 1 ]; then
+  # Each job in a child run of this script, at most PARALLEL at once.
+  printf '%s\n' "$@" | PARALLEL=1 xargs -P "$PARALLEL" -n 1 bash "${BASH_SOURCE[0]}"
+  exit $?
+fi
 for job in "$@"; do
   read -r kind a b seed precision <<< "$(job_spec "$job")"
   echo "$job: $(date -u '+%Y-%m-%d %H:%M UTC') $kind $a on $b, seed $seed ${precision:-}" | tee -a "$runs/$job.log" >&2

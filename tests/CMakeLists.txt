@@ -46,4 +46,7 @@ if(Python3_Interpreter_FOUND)
   # The accuracy-table script of docs/results.md on made-up runs.
   add_test(NAME scripts.accuracy_table COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/accuracy_table_test.py)
   set_tests_properties(scripts.accuracy_table PROPERTIES LABELS docs)
+  # The accuracy jobs' runner, with a stand-in for the geograd binary.
+  add_test(NAME scripts.accuracy_runs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/accuracy_runs_test.py)
+  set_tests_properties(scripts.accuracy_runs PROPERTIES LABELS docs)
 endif()

@@ -1,0 +1,71 @@
+"""scripts/accuracy_runs.sh with a stand-in for the geograd binary (a script that
+logs its arguments and the time, then sleeps 2 s): the command each job runs, --resume once a
+last checkpoint exists, the bf16 job's --precision, PARALLEL=2 running two jobs at
+once, an unknown job refused before anything runs. Run by ctest
+(scripts.accuracy_runs)."""
+import os
+import stat
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCRIPT = os.path.join(ROOT, "scripts", "accuracy_runs.sh")
+
+FAKE = """#!/bin/sh
+echo "$(date +%s.%N) $*" >> "{log}"
+sleep 2
+"""
+
+
+def run(env, *jobs):
+    return subprocess.run(["bash", SCRIPT, *jobs], env=env, capture_output=True, text=True)
+
+
+def calls(log):
+    if not os.path.exists(log):
+        return []
+    return [line.split(" ", 1) for line in open(log).read().splitlines()]
+
+
+def main():
+    with tempfile.TemporaryDirectory() as d:
+        log, fake, runs = os.path.join(d, "calls"), os.path.join(d, "geograd"), os.path.join(d, "runs")
+        with open(fake, "w") as f:
+            f.write(FAKE.format(log=log))
+        os.chmod(fake, os.stat(fake).st_mode | stat.S_IEXEC)
+        env = dict(os.environ, RUNS=runs, GEOGRAD=fake, DATA=os.path.join(d, "data"))
+
+        r = run(env, "meshcnn-shrec16", "no-such-job")
+        assert r.returncode == 2 and "no job 'no-such-job'" in r.stderr, r
+        assert calls(log) == [], "nothing may run when a job name is wrong"
+
+        r = run(env, "meshcnn-shrec16-bf16")
+        assert r.returncode == 0, r.stderr
+        (_, args), = calls(log)
+        want = ("--threads 1 --precision bf16 train --preset shrec_16 --data %s/shrec_16 --out %s/"
+                "meshcnn-shrec16-bf16.safetensors --seed 1" % (env["DATA"], runs))
+        assert args == want, args
+
+        open(os.path.join(runs, "meshcnn-shrec16-bf16.last.safetensors"), "w").close()
+        os.remove(log)
+        run(env, "meshcnn-shrec16-bf16")
+        (_, args), = calls(log)
+        assert args.endswith("--resume %s/meshcnn-shrec16-bf16.last.safetensors" % runs), args
+
+        os.remove(log)
+        r = run(dict(env, PARALLEL="2"), "meshcnn-coseg-vases", "meshcnn-coseg-chairs", "meshcnn-coseg-aliens")
+        assert r.returncode == 0, r.stderr
+        got = calls(log)
+        assert sorted(a.split("--preset ")[1].split()[0] for _, a in got) == \
+            ["coseg_aliens", "coseg_chairs", "coseg_vases"], got
+        assert all("--precision fp32" in a for _, a in got), got
+        starts = sorted(float(t) for t, _ in got)
+        # Each job sleeps 2 s: one after another, every start would be >= 2 s after the last.
+        assert starts[1] - starts[0] < 1.5, "the first two jobs run together: %s" % starts
+        assert starts[2] - starts[0] > 1.9, "the third waits for a free slot: %s" % starts
+    print("accuracy_runs.sh: ok")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
