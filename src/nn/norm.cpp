@@ -27,7 +27,7 @@ BatchNorm::BatchNorm(int64_t c, const BatchNormOptions& o) : num_features(c), op
   }
 }
 
-Tensor BatchNorm::forward(const Tensor& x, const NormEpilogue& then) {
+Tensor BatchNorm::forward(const Tensor& x, const NormFusion& fused) {
   check_channels(x, num_features, "BatchNorm");
   const bool track = options.track_running_stats;
   double momentum = 0;
@@ -37,7 +37,7 @@ Tensor BatchNorm::forward(const Tensor& x, const NormEpilogue& then) {
   }
   // Batch statistics while training, and always when no running ones are kept.
   return batch_norm(x, track ? running_mean : Tensor(), track ? running_var : Tensor(), weight, bias,
-                    is_training() || !track, momentum, options.eps, then);
+                    is_training() || !track, momentum, options.eps, fused);
 }
 
 GroupNorm::GroupNorm(int64_t groups, int64_t channels, double eps, bool affine)
@@ -50,9 +50,9 @@ GroupNorm::GroupNorm(int64_t groups, int64_t channels, double eps, bool affine)
   }
 }
 
-Tensor GroupNorm::forward(const Tensor& x, const NormEpilogue& then) {
+Tensor GroupNorm::forward(const Tensor& x, const NormFusion& fused) {
   check_channels(x, num_channels, "GroupNorm");
-  return group_norm(x, num_groups, weight, bias, eps, then);
+  return group_norm(x, num_groups, weight, bias, eps, fused);
 }
 
 InstanceNorm::InstanceNorm(int64_t c, double eps, bool affine) : num_features(c), eps(eps) {
@@ -63,9 +63,9 @@ InstanceNorm::InstanceNorm(int64_t c, double eps, bool affine) : num_features(c)
   }
 }
 
-Tensor InstanceNorm::forward(const Tensor& x, const NormEpilogue& then) {
+Tensor InstanceNorm::forward(const Tensor& x, const NormFusion& fused) {
   check_channels(x, num_features, "InstanceNorm");
-  return instance_norm(x, weight, bias, eps, then);
+  return instance_norm(x, weight, bias, eps, fused);
 }
 
 LayerNorm::LayerNorm(int64_t d, double eps, bool affine) : normalized_size(d), eps(eps) {
@@ -76,9 +76,9 @@ LayerNorm::LayerNorm(int64_t d, double eps, bool affine) : normalized_size(d), e
   }
 }
 
-Tensor LayerNorm::forward(const Tensor& x, const NormEpilogue& then) {
+Tensor LayerNorm::forward(const Tensor& x, const NormFusion& fused) {
   check_channels(x, normalized_size, "LayerNorm");
-  return layer_norm(x, weight, bias, eps, then);
+  return layer_norm(x, weight, bias, eps, fused);
 }
 
 }  // namespace geograd::nn

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "geograd/core/parallel.h"
 
@@ -54,9 +55,18 @@ struct AffineIndex {
 // a row: the mean and the sum of squared deviations over the block's rows (two
 // sweeps of a block that stays in cache), then combined per statistic, blocks in
 // order (Chan et al.'s pairwise update).
+// The input as the op reads it, max(x, floor): floor 0 is the ReLU that comes
+// first, -inf none (one branch-free max in the vector loops either way).
 template <class T>
-void batch_statistics(const Blocks& bl, const T* px, std::vector<double>& mean, std::vector<double>& var) {
+T input_floor(bool relu_input) {
+  return relu_input ? T(0) : -std::numeric_limits<T>::infinity();
+}
+
+template <class T>
+void batch_statistics(const Blocks& bl, const T* px, bool relu_input, std::vector<double>& mean,
+                      std::vector<double>& var) {
   const int64_t W = bl.W;
+  const T floor = input_floor<T>(relu_input);
   std::vector<double> part_mean(bl.count * W), part_m2(bl.count * W);
   for_blocks(bl, [&](int64_t k) {
     double *mu = &part_mean[k * W], *m2 = &part_m2[k * W];
@@ -65,7 +75,7 @@ void batch_statistics(const Blocks& bl, const T* px, std::vector<double>& mean, 
     for (int64_t a = 0; a < bl.rows(k); ++a) {
       const T* xr = x0 + a * W;
 #pragma omp simd
-      for (int64_t j = 0; j < W; ++j) mu[j] += xr[j];
+      for (int64_t j = 0; j < W; ++j) mu[j] += std::max(xr[j], floor);
     }
     const double inv_rows = 1.0 / static_cast<double>(bl.rows(k));
     for (int64_t j = 0; j < W; ++j) mu[j] *= inv_rows;
@@ -73,7 +83,7 @@ void batch_statistics(const Blocks& bl, const T* px, std::vector<double>& mean, 
       const T* xr = x0 + a * W;
 #pragma omp simd
       for (int64_t j = 0; j < W; ++j) {
-        const double d = xr[j] - mu[j];
+        const double d = std::max(xr[j], floor) - mu[j];
         m2[j] += d * d;
       }
     }
@@ -126,7 +136,7 @@ Tensor Normalize::forward(const Tensor& x, const Tensor& w, const Tensor& b, con
   GEOGRAD_CHECK_SHAPE(given_mean.defined() == given_var.defined(), "normalize: give both given_mean and given_var");
   check_out_param(given_mean, S, x.dtype(), "given_mean");
   check_out_param(given_var, S, x.dtype(), "given_var");
-  const bool plain = !w.defined() && !b.defined() && !residual.defined() && !relu;
+  const bool plain = !w.defined() && !b.defined() && !residual.defined() && !relu;  // y is x_hat
   Tensor out = Tensor::empty(x.shape(), x.dtype());
   Tensor hat = plain || !keep ? Tensor() : Tensor::empty(x.shape(), x.dtype());
   invstd = Tensor::empty(Shape{S}, x.dtype());
@@ -141,13 +151,14 @@ Tensor Normalize::forward(const Tensor& x, const Tensor& w, const Tensor& b, con
     T* py = out.data<T>();
     T* ph = hat.defined() ? hat.data<T>() : py;
     T* pinv = invstd.data<T>();
+    const T floor = input_floor<T>(relu_input);
     const int64_t W = bl.W;
     std::vector<double> mean(S), var(S);
     if (given_mean.defined()) {
       for (int64_t s = 0; s < S; ++s)
         mean[s] = given_mean.data<T>()[s], var[s] = given_var.data<T>()[s];
     } else {
-      batch_statistics(bl, px, mean, var);
+      batch_statistics(bl, px, relu_input, mean, var);
     }
     for (int64_t s = 0; s < S; ++s) {
       pinv[s] = static_cast<T>(1.0 / std::sqrt(var[s] + eps));
@@ -167,13 +178,13 @@ Tensor Normalize::forward(const Tensor& x, const Tensor& w, const Tensor& b, con
         T *hr = ph + o, *yr = py + o;
         if (plain) {
 #pragma omp simd
-          for (int64_t j = 0; j < W; ++j) yr[j] = (xr[j] - m[j]) * is[j];
+          for (int64_t j = 0; j < W; ++j) yr[j] = (std::max(xr[j], floor) - m[j]) * is[j];
           continue;
         }
         const T* rr = pr ? pr + o : no_residual.data();
 #pragma omp simd
         for (int64_t j = 0; j < W; ++j) {
-          const T h = (xr[j] - m[j]) * is[j];
+          const T h = (std::max(xr[j], floor) - m[j]) * is[j];
           hr[j] = h;
           const T u = h * sc[j] + sh[j] + rr[j];
           yr[j] = relu && !(u > T(0)) ? T(0) : u;
@@ -185,6 +196,7 @@ Tensor Normalize::forward(const Tensor& x, const Tensor& w, const Tensor& b, con
     xhat = plain ? out.detach() : hat;
     weight = w.defined() ? w.detach() : Tensor();
     y = relu ? out.detach() : Tensor();
+    input = relu_input ? x.detach() : Tensor();
     has_bias = b.defined(), has_residual = residual.defined();
     affine_size = ai.K;
     if (b.defined()) bias_shape = b.shape();
@@ -220,6 +232,7 @@ std::vector<Tensor> Normalize::backward(const Tensor& g, Needs needs) {
     }
     const T *pg = gu.data<T>(), *ph = xhat.data<T>(), *pinv = invstd.data<T>();
     const T* pw = weight.defined() ? weight.data<T>() : nullptr;
+    const T* px = relu_input ? input.data<T>() : nullptr;
     T* po = gx.data<T>();
     const double n = static_cast<double>(std::max<int64_t>(1, v.A * v.B));
     std::vector<double> sum_g(bl.count * W), sum_gh(bl.count * W);
@@ -255,6 +268,14 @@ std::vector<Tensor> Normalize::backward(const Tensor& g, Needs needs) {
         T* out = po + o;
 #pragma omp simd
         for (int64_t j = 0; j < W; ++j) out[j] = is[j] * (gr[j] * wj[j] - mg[j] - hr[j] * mgh[j]);
+        if (px) {  // through the input ReLU
+          const T* xr = px + o;
+#pragma omp simd
+          for (int64_t j = 0; j < W; ++j) {
+            const T d = out[j];
+            out[j] = xr[j] > T(0) ? d : T(0);
+          }
+        }
       }
     });
   });
@@ -266,15 +287,15 @@ std::vector<Tensor> Normalize::backward(const Tensor& g, Needs needs) {
 namespace geograd {
 
 Tensor normalize(const Tensor& x, const ops::NormView& v, const Tensor& weight, const Tensor& bias, double eps,
-                 const NormEpilogue& then, const NormStats& stats) {
+                 const NormFusion& fused, const NormStats& stats) {
   ops::Normalize op;
-  op.v = v, op.eps = eps, op.relu = then.relu;
+  op.v = v, op.eps = eps, op.relu = fused.relu, op.relu_input = fused.relu_input;
   (stats.given ? op.given_mean : op.batch_mean) = stats.mean;
   (stats.given ? op.given_var : op.batch_var) = stats.var;
   op.keep = grad_enabled() && (x.requires_grad() || (weight.defined() && weight.requires_grad()) ||
                                (bias.defined() && bias.requires_grad()) ||
-                               (then.residual.defined() && then.residual.requires_grad()));
-  return record(op, x, weight, bias, then.residual);
+                               (fused.residual.defined() && fused.residual.requires_grad()));
+  return record(op, x, weight, bias, fused.residual);
 }
 
 Tensor standardize(const Tensor& x, const ops::NormView& v, double eps) {

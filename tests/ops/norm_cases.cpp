@@ -18,16 +18,21 @@ void add_norm_cases(std::vector<GradCase>& v) {
                         return Inputs{rand_input({2, 3, 8}), rand_input({4}), rand_input({4}), rand_input({2, 3, 8})};
                       },
                       [](const Inputs& in) {
-                        return normalize(in[0], {2, 3, 2, 4}, in[1], in[2], 1e-5, NormEpilogue{in[3], true});
+                        return normalize(in[0], {2, 3, 2, 4}, in[1], in[2], 1e-5, NormFusion{in[3], true});
                       }));
   // One row per statistic group (A == 1, walked as P * C rows), weight over the whole row.
   v.push_back(op_case("normalize", "normalize_flat_rows_weight_only",
                       [] { return Inputs{rand_input({2, 3, 4}), rand_input({12})}; },
                       [](const Inputs& in) { return normalize(in[0], {2, 1, 3, 4}, in[1], Tensor(), 1e-5); }));
+  v.push_back(op_case("normalize", "normalize_relu_input_affine_relu",
+                      [] { return Inputs{rand_input({2, 4, 3}), rand_input({3}), rand_input({3})}; },
+                      [](const Inputs& in) {
+                        return normalize(in[0], {2, 4, 3, 1}, in[1], in[2], 1e-5, NormFusion{Tensor(), true, true});
+                      }));
   v.push_back(op_case("normalize", "normalize_bias_residual_no_relu",
                       [] { return Inputs{rand_input({5, 3}), rand_input({3}), rand_input({5, 3})}; },
                       [](const Inputs& in) {
-                        return normalize(in[0], {1, 5, 3, 1}, Tensor(), in[1], 1e-5, NormEpilogue{in[2], false});
+                        return normalize(in[0], {1, 5, 3, 1}, Tensor(), in[1], 1e-5, NormFusion{in[2], false});
                       }));
   // Running stats are updated on every evaluation; in training they do not
   // affect the output.
@@ -54,19 +59,27 @@ void add_norm_cases(std::vector<GradCase>& v) {
   v.push_back(op_case("instance_norm", "instance_norm_residual_relu",
                       [] { return Inputs{rand_input({2, 4, 3}), rand_input({2, 4, 3})}; },
                       [](const Inputs& in) {
-                        return instance_norm(in[0], Tensor(), Tensor(), 1e-5, NormEpilogue{in[1], true});
+                        return instance_norm(in[0], Tensor(), Tensor(), 1e-5, NormFusion{in[1], true});
                       }, true));
   v.push_back(op_case("group_norm", "group_norm_relu",
                       [] { return Inputs{rand_input({2, 3, 4}), rand_input({4}), rand_input({4})}; },
-                      [](const Inputs& in) { return group_norm(in[0], 2, in[1], in[2], 1e-5, NormEpilogue{Tensor(), true}); },
+                      [](const Inputs& in) { return group_norm(in[0], 2, in[1], in[2], 1e-5, NormFusion{Tensor(), true}); },
                       true));
+  v.push_back(op_case("batch_norm", "batch_norm_train_relu_input",
+                      [] {
+                        return Inputs{rand_input({2, 4, 3}), constant({3}), constant({3}, 0.5, 2.0), rand_input({3}),
+                                      rand_input({3})};
+                      },
+                      [](const Inputs& in) {
+                        return batch_norm(in[0], in[1], in[2], in[3], in[4], true, 0.1, 1e-5, NormFusion{Tensor(), false, true});
+                      }, true));
   v.push_back(op_case("batch_norm", "batch_norm_eval_residual_relu",
                       [] {
                         return Inputs{rand_input({2, 4, 3}), constant({3}), constant({3}, 0.5, 2.0), rand_input({3}),
                                       rand_input({3}), rand_input({2, 4, 3})};
                       },
                       [](const Inputs& in) {
-                        return batch_norm(in[0], in[1], in[2], in[3], in[4], false, 0.1, 1e-5, NormEpilogue{in[5], true});
+                        return batch_norm(in[0], in[1], in[2], in[3], in[4], false, 0.1, 1e-5, NormFusion{in[5], true});
                       }, true));
   v.push_back(op_case("layer_norm", "layer_norm",
                       [] { return Inputs{rand_input({2, 3, 5}), rand_input({5}), rand_input({5})}; },

@@ -90,7 +90,7 @@ TEST(Normalize, ClearErrors) {
   EXPECT_THROW(layer_norm(x, Tensor::ones({3}), Tensor()), ShapeError);
   EXPECT_THROW(instance_norm(Tensor::zeros({4, 4})), ShapeError);
   EXPECT_THROW(standardize(x, {1, 2, 3, 5}, 1e-5), ShapeError);
-  EXPECT_THROW(instance_norm(x, Tensor(), Tensor(), 1e-5, NormEpilogue{Tensor::zeros({2, 3, 3}), true}), ShapeError);
+  EXPECT_THROW(instance_norm(x, Tensor(), Tensor(), 1e-5, NormFusion{Tensor::zeros({2, 3, 3}), true}), ShapeError);
   EXPECT_THROW(normalize(x, {2, 3, 4, 1}, Tensor::ones({3}), Tensor(), 1e-5), ShapeError);  // 3 does not divide 4
 }
 
@@ -103,7 +103,7 @@ struct FusedCase {
 // the unfused chain of ops.
 std::vector<Tensor> run_norm_chain(FusedCase& c, bool fused) {
   for (Tensor* t : {&c.x, &c.w, &c.b, &c.r}) t->zero_grad();
-  const Tensor y = fused ? instance_norm(c.x, c.w, c.b, 1e-5, NormEpilogue{c.r, true})
+  const Tensor y = fused ? instance_norm(c.x, c.w, c.b, 1e-5, NormFusion{c.r, true})
                          : relu(standardize(c.x, {c.x.size(0), c.x.size(1), c.x.size(2), 1}, 1e-5) * c.w + c.b + c.r);
   y.backward(c.seed);
   return {y.detach(), c.x.grad(), c.w.grad(), c.b.grad(), c.r.grad()};
@@ -134,15 +134,39 @@ TEST(Normalize, FusedEpilogueMatchesTheUnfusedChainAcrossBlocks) {
     EXPECT_EQ(std::memcmp(one[i].raw_data(), two[i].raw_data(), one[i].nbytes()), 0) << what[i];
 }
 
+TEST(Normalize, InputReluMatchesReluThenNorm) {
+  manual_seed(9);
+  // Training and eval batch norm (statistics of relu(x), or the running ones).
+  for (bool training : {true, false}) {
+    Tensor x = Tensor::normal({3, 600, 40}, 0, 1, DType::F32).set_requires_grad();
+    Tensor w = Tensor::normal({40}, 1, 0.3, DType::F32).set_requires_grad();
+    const Tensor b = Tensor::normal({40}, 0, 0.3, DType::F32), seed = Tensor::normal({3, 600, 40}, 0, 1, DType::F32);
+    Tensor rm = Tensor::normal({40}, 0.3, 0.1, DType::F32), rv = Tensor::uniform({40}, 0.5, 1.5, DType::F32);
+    Tensor rm2 = rm.clone(), rv2 = rv.clone();
+    const Tensor fused = batch_norm(x, rm, rv, w, b, training, 0.1, 1e-5, NormFusion{Tensor(), false, true});
+    fused.backward(seed);
+    const Tensor dx = x.grad(), dw = w.grad();
+    x.zero_grad(), w.zero_grad();
+    const Tensor chain = batch_norm(relu(x), rm2, rv2, w, b, training);
+    chain.backward(seed);
+    SCOPED_TRACE(training ? "training" : "eval");
+    expect_near(fused, chain, 1e-5);
+    expect_near(dx, x.grad(), 1e-5);
+    expect_near(dw, w.grad(), 2e-3);  // sums over 1800 rows in float32
+    expect_near(rm, rm2, 1e-6);
+    expect_near(rv, rv2, 1e-6);
+  }
+}
+
 TEST(Normalize, NoGradKeepsNothingAndGivesTheSameValues) {
   manual_seed(8);
   const Tensor x = Tensor::normal({2, 50, 8}, 0, 1, DType::F32), r = Tensor::normal({2, 50, 8}, 0, 1, DType::F32);
   const Tensor w = Tensor::normal({8}, 1, 0.5, DType::F32), b = Tensor::normal({8}, 0, 0.5, DType::F32);
-  const Tensor with_grad = group_norm(x.clone().set_requires_grad(), 4, w, b, 1e-5, NormEpilogue{r, true});
+  const Tensor with_grad = group_norm(x.clone().set_requires_grad(), 4, w, b, 1e-5, NormFusion{r, true});
   Tensor without;
   {
     NoGradGuard guard;
-    without = group_norm(x, 4, w, b, 1e-5, NormEpilogue{r, true});
+    without = group_norm(x, 4, w, b, 1e-5, NormFusion{r, true});
   }
   EXPECT_EQ(std::memcmp(with_grad.raw_data(), without.raw_data(), with_grad.nbytes()), 0);
 }

@@ -19,8 +19,8 @@ namespace geograd::nn {
 
 class NormLayer : public Layer {
  public:
-  Tensor forward(const Tensor& x) override { return forward(x, NormEpilogue{}); }
-  virtual Tensor forward(const Tensor& x, const NormEpilogue& then) = 0;
+  Tensor forward(const Tensor& x) override { return forward(x, NormFusion{}); }
+  virtual Tensor forward(const Tensor& x, const NormFusion& fused) = 0;
 };
 
 struct BatchNormOptions {
@@ -36,7 +36,7 @@ class BatchNorm : public NormLayer {
  public:
   using NormLayer::forward;
   explicit BatchNorm(int64_t num_features, const BatchNormOptions& options = {});
-  Tensor forward(const Tensor& x, const NormEpilogue& then) override;
+  Tensor forward(const Tensor& x, const NormFusion& fused) override;
 
   int64_t num_features;
   BatchNormOptions options;
@@ -48,7 +48,7 @@ class GroupNorm : public NormLayer {
  public:
   using NormLayer::forward;
   GroupNorm(int64_t num_groups, int64_t num_channels, double eps = 1e-5, bool affine = true);
-  Tensor forward(const Tensor& x, const NormEpilogue& then) override;
+  Tensor forward(const Tensor& x, const NormFusion& fused) override;
 
   int64_t num_groups, num_channels;
   double eps;
@@ -59,7 +59,7 @@ class InstanceNorm : public NormLayer {
  public:
   using NormLayer::forward;
   explicit InstanceNorm(int64_t num_features, double eps = 1e-5, bool affine = false);
-  Tensor forward(const Tensor& x, const NormEpilogue& then) override;
+  Tensor forward(const Tensor& x, const NormFusion& fused) override;
 
   int64_t num_features;
   double eps;
@@ -70,7 +70,7 @@ class LayerNorm : public NormLayer {
  public:
   using NormLayer::forward;
   explicit LayerNorm(int64_t normalized_size, double eps = 1e-5, bool elementwise_affine = true);
-  Tensor forward(const Tensor& x, const NormEpilogue& then) override;
+  Tensor forward(const Tensor& x, const NormFusion& fused) override;
 
   int64_t normalized_size;
   double eps;

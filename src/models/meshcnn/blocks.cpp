@@ -13,7 +13,7 @@ constexpr double kInitGain = 0.02;
 Tensor residual_blocks(Tensor x1, const Tensor& gemm, const nn::ModuleList& convs) {
   for (size_t j = 0; j < convs.size(); ++j) {
     const Tensor x2 = convs.at<MeshConvLayer>(j)->forward(x1, gemm);
-    x1 = instance_norm(x2, Tensor(), Tensor(), 1e-5, NormEpilogue{x1, true});
+    x1 = instance_norm(x2, Tensor(), Tensor(), 1e-5, NormFusion{x1, true});
   }
   return x1;
 }
@@ -49,7 +49,8 @@ MResConv::MResConv(int64_t in_channels, int64_t out_channels, int skips) {
 Tensor MResConv::forward(const Tensor& input, const Tensor& gemm) const {
   Tensor x = conv0_->forward(input, gemm);
   const Tensor x1 = x;
-  for (size_t i = 0; i < conv_.size(); ++i) x = conv_[i]->forward(bn_[i]->forward(relu(x)), gemm);
+  const NormFusion relu_first{Tensor(), false, true};  // bn_i(relu(x)) in one op
+  for (size_t i = 0; i < conv_.size(); ++i) x = conv_[i]->forward(bn_[i]->forward(x, relu_first), gemm);
   return relu(x + x1);
 }
 
@@ -59,7 +60,7 @@ DownConv::DownConv(int64_t in_channels, int64_t out_channels, int blocks) {
 }
 
 Tensor DownConv::forward(const Tensor& x, const Tensor& gemm) const {
-  const Tensor x1 = instance_norm(conv1_->forward(x, gemm), Tensor(), Tensor(), 1e-5, NormEpilogue{Tensor(), true});
+  const Tensor x1 = instance_norm(conv1_->forward(x, gemm), Tensor(), Tensor(), 1e-5, NormFusion{Tensor(), true});
   return residual_blocks(x1, gemm, *conv2_);
 }
 

@@ -34,7 +34,7 @@ Tensor MeshClassifier::forward(const Tensor& input, const std::vector<mesh::Mesh
   const mesh::PoolOptions pool_opt{config_.pool_mode};
   for (size_t i = 0; i < convs_.size(); ++i) {
     x = convs_[i]->forward(x, mesh::gemm_table(level, x.size(1)));
-    x = norms_[i] ? norms_[i]->forward(x, NormEpilogue{Tensor(), true}) : relu(x);
+    x = norms_[i] ? norms_[i]->forward(x, NormFusion{Tensor(), true}) : relu(x);
     mesh::PoolResult pooled = mesh::mesh_pool(x, level, config_.pool_res[i], pool_opt);
     x = pooled.x;
     level = std::move(pooled.meshes);
