@@ -89,9 +89,9 @@ void gather_block(const T* xm, const int32_t* nm, const T* zero, int64_t C, int6
     const T* xe = xm + r * C;
     T* o = s + (r - r0) * kTaps * C;
     T *o1 = o + C, *o2 = o + 2 * C, *o3 = o + 3 * C, *o4 = o + 4 * C;
-    std::copy(xe, xe + C, o);
 #pragma omp simd  // s is scratch: it aliases no input row
     for (int64_t c = 0; c < C; ++c) {
+      o[c] = xe[c];
       o1[c] = n.a[c] + n.c[c];
       o2[c] = n.b[c] + n.d[c];
       o3[c] = std::abs(n.a[c] - n.c[c]);
