@@ -26,9 +26,12 @@ python="${PYTHON:-/work/venv/bin/python}"
 threads="${THREADS:-1}"
 jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 
-# JOB -> "geograd PRESET DATASET SEED [PRECISION]" or "ref MODEL SAMPLE SEED"
-# (SAMPLE: a `geograd sample` file made on first use, named after its dataset and
-# task; PRECISION: geograd's --precision, fp32 when absent).
+# JOB -> "geograd PRESET DATASET SEED [PRECISION [EPOCHS]]" or "ref MODEL SAMPLE SEED
+# EPOCHS" (SAMPLE: a `geograd sample` file made on first use, named after its
+# dataset and task; PRECISION: geograd's --precision, fp32 when absent; EPOCHS: the
+# schedule's length, the preset's when absent or "-"; a reference job states it,
+# the same as its geograd twin's). The -e60 pairs are DGCNN's recipe on a 60-epoch
+# cosine schedule, both sides: the reference's 250 epochs take ~12 h of one core.
 job_spec() {
   case "$1" in
     meshcnn-shrec16)        echo "geograd shrec_16 shrec_16 1" ;;
@@ -39,27 +42,30 @@ job_spec() {
     meshcnn-coseg-aliens)   echo "geograd coseg_aliens coseg_aliens 0" ;;
     pointnet-cls-shrec16)   echo "geograd pointnet-cls shrec_16 0" ;;
     dgcnn-cls-shrec16)      echo "geograd dgcnn-cls shrec_16 0" ;;
+    dgcnn-cls-shrec16-e60)  echo "geograd dgcnn-cls shrec_16 0 fp32 60" ;;
     pointnet2-cls-shrec16)  echo "geograd pointnet2-ssg-cls shrec_16 0" ;;
     pointnet2-seg-human)    echo "geograd pointnet2-seg human_seg 0" ;;
     dgcnn-seg-human)        echo "geograd dgcnn-seg human_seg 0" ;;
-    ref-pointnet-cls-shrec16)  echo "ref pointnet_ft shrec_16-cls-1024 0" ;;
-    ref-dgcnn-cls-shrec16)     echo "ref dgcnn shrec_16-cls-1024 0" ;;
-    ref-pointnet2-cls-shrec16) echo "ref pointnet2_ssg shrec_16-cls-1024 0" ;;
+    ref-pointnet-cls-shrec16)  echo "ref pointnet_ft shrec_16-cls-1024 0 250" ;;
+    ref-dgcnn-cls-shrec16)     echo "ref dgcnn shrec_16-cls-1024 0 250" ;;
+    ref-dgcnn-cls-shrec16-e60) echo "ref dgcnn shrec_16-cls-1024 0 60" ;;
+    ref-pointnet2-cls-shrec16) echo "ref pointnet2_ssg shrec_16-cls-1024 0 200" ;;
     *) return 1 ;;
   esac
 }
 jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-aliens
-pointnet-cls-shrec16 dgcnn-cls-shrec16 pointnet2-cls-shrec16 pointnet2-seg-human dgcnn-seg-human
-ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-pointnet2-cls-shrec16"
+pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 pointnet2-cls-shrec16 pointnet2-seg-human dgcnn-seg-human
+ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-pointnet2-cls-shrec16"
 
 stop_args=()
 [ -n "${STOP_AFTER:-}" ] && stop_args=(--stop-after "$STOP_AFTER")
 
-run_geograd() {  # JOB PRESET DATASET SEED [PRECISION]
-  local out="$runs/$1.safetensors" resume=() precision=(--precision "${5:-fp32}")
+run_geograd() {  # JOB PRESET DATASET SEED [PRECISION [EPOCHS]]
+  local out="$runs/$1.safetensors" resume=() precision=(--precision "${5:-fp32}") epochs=()
+  [ -n "${6:-}" ] && [ "$6" != - ] && epochs=(--epochs "$6")
   [ -f "$runs/$1.last.safetensors" ] && resume=(--resume "$runs/$1.last.safetensors")
   local status=0
-  nice -n 19 "$geograd" --threads "$threads" "${precision[@]}" train --preset "$2" --data "$data/$3" --out "$out" --seed "$4" \
+  nice -n 19 "$geograd" --threads "$threads" "${precision[@]}" train --preset "$2" --data "$data/$3" --out "$out" --seed "$4" "${epochs[@]}" \
     "${resume[@]}" "${stop_args[@]}" 2>> "$runs/$1.log" || status=$?
   if [ "$status" -ne 0 ] && tail -n 1 "$runs/$1.log" | grep -q "nothing to train"; then
     echo "$1: finished earlier" >&2
@@ -69,7 +75,7 @@ run_geograd() {  # JOB PRESET DATASET SEED [PRECISION]
   fi
 }
 
-run_ref() {  # JOB MODEL SAMPLE SEED
+run_ref() {  # JOB MODEL SAMPLE SEED EPOCHS
   local sample="$runs/$3.safetensors" dataset="${3%%-*}" rest="${3#*-}"
   local task="${rest%%-*}" points="${rest#*-}"
   if grep -q '"summary": true' "$runs/$1.jsonl" 2>/dev/null; then
@@ -83,7 +89,7 @@ run_ref() {  # JOB MODEL SAMPLE SEED
   local preload=()
   [ -f "$jemalloc" ] && preload=(env LD_PRELOAD="$jemalloc" MALLOC_CONF=dirty_decay_ms:-1,muzzy_decay_ms:-1)
   nice -n 19 "${preload[@]}" "$python" "$root/bench/peer/train_points_ref.py" --model "$2" --data "$sample" --threads "$threads" \
-    --seed "$4" --checkpoint "$runs/$1.pt" "${stop_args[@]}" >> "$runs/$1.jsonl" 2>> "$runs/$1.log"
+    --seed "$4" --epochs "$5" --checkpoint "$runs/$1.pt" "${stop_args[@]}" >> "$runs/$1.jsonl" 2>> "$runs/$1.log"
 }
 
 [ $# -gt 0 ] || { echo "usage: bash scripts/accuracy_runs.sh JOB... | list" >&2; exit 2; }
@@ -102,7 +108,7 @@ if [ "${PARALLEL:-1}" -gt 1 ] && [ $# -gt 1 ]; then
   exit $?
 fi
 for job in "$@"; do
-  read -r kind a b seed precision <<< "$(job_spec "$job")"
-  echo "$job: $(date -u '+%Y-%m-%d %H:%M UTC') $kind $a on $b, seed $seed ${precision:-}" | tee -a "$runs/$job.log" >&2
-  if [ "$kind" = geograd ]; then run_geograd "$job" "$a" "$b" "$seed" "${precision:-}"; else run_ref "$job" "$a" "$b" "$seed"; fi
+  read -r kind a b seed e5 e6 <<< "$(job_spec "$job")"
+  echo "$job: $(date -u '+%Y-%m-%d %H:%M UTC') $kind $a on $b, seed $seed ${e5:-} ${e6:-}" | tee -a "$runs/$job.log" >&2
+  if [ "$kind" = geograd ]; then run_geograd "$job" "$a" "$b" "$seed" "${e5:-}" "${e6:-}"; else run_ref "$job" "$a" "$b" "$seed" "$e5"; fi
 done

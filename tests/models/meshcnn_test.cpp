@@ -176,3 +176,25 @@ TEST(MeshCnnTraining, ResumeContinuesBitForBit) {
     EXPECT_EQ(0, std::memcmp(t.raw_data(), u.raw_data(), t.nbytes())) << name;
   }
 }
+
+TEST(MeshCnnData, VariantsBuiltUpFrontAreTheOnesBuiltOnFirstUse) {
+  const mesh::MeshDataset listing = mesh::list_classification(kShrec, "train");
+  const NetConfig net = small_classifier(6);
+  const mesh::FeatureStats stats = mesh::compute_feature_stats(first_meshes(listing, 4), net.ninput_edges);
+  mesh::MeshDataset few = listing;
+  few.samples.resize(4);
+  TrainRecipe recipe = find_preset("shrec_16").recipe;
+  recipe.num_aug = 5;
+  MeshSplit lazy(few, net, stats), upfront(few, net, stats);
+  upfront.build_variants(recipe, 7);
+  int augmented = 0;
+  for (int epoch = 0; epoch < 12; ++epoch)
+    for (int64_t i = 0; i < lazy.size(); ++i) {
+      const MeshInput& a = lazy.training_variant(i, epoch, recipe, 7, false);
+      const MeshInput& b = upfront.training_variant(i, epoch, recipe, 7, false);
+      ASSERT_EQ(a.features, b.features) << "mesh " << i << " epoch " << epoch;
+      ASSERT_EQ(a.topology.gemm, b.topology.gemm) << "mesh " << i << " epoch " << epoch;
+      augmented += &a != &lazy[i].clean;
+    }
+  EXPECT_GT(augmented, 24) << "most draws should be augmented variants, not the clean mesh";
+}

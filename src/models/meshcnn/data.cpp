@@ -102,14 +102,25 @@ const MeshInput& MeshSplit::training_variant(int64_t i, int epoch, const TrainRe
   }
   if (recipe.num_aug <= 1) return examples_[i].clean;
   const int k = static_cast<int>(hash_draw(mesh_seed ^ 0xa5a5a5a5ull, static_cast<uint64_t>(epoch)) % recipe.num_aug);
-  if (k == 0) return examples_[i].clean;
+  return k == 0 ? examples_[i].clean : cached_variant(i, k, recipe, seed);
+}
+
+const MeshInput& MeshSplit::cached_variant(int64_t i, int k, const TrainRecipe& recipe, uint64_t seed) {
   std::vector<MeshInput>& slots = cache_[i];
   if (slots.empty()) slots.resize(recipe.num_aug);
   if (slots[k].features.empty()) {
-    Rng rng(hash_draw(mesh_seed, static_cast<uint64_t>(k)));
+    Rng rng(hash_draw(hash_draw(seed, static_cast<uint64_t>(i)), static_cast<uint64_t>(k)));
     slots[k] = prepare_input(examples_[i].path, config_, stats_, recipe.augment, &rng);
   }
   return slots[k];
+}
+
+void MeshSplit::build_variants(const TrainRecipe& recipe, uint64_t seed) {
+  if (!recipe.augment.any() || recipe.num_aug <= 1) return;
+  parallel_for(size(), 1, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i)
+      for (int k = 1; k < recipe.num_aug; ++k) cached_variant(i, k, recipe, seed);
+  });
 }
 
 mesh::MeshDataset list_split(const NetConfig& config, const std::string& root, const std::string& split,

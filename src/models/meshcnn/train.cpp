@@ -16,7 +16,9 @@ class MeshCnnTask : public train::Task {
  public:
   MeshCnnTask(MeshModel& model, MeshSplit& train, MeshSplit& test, const TrainRecipe& recipe, uint64_t seed,
               bool fresh)
-      : model_(model), train_(train), test_(test), recipe_(recipe), seed_(seed), fresh_(fresh) {}
+      : model_(model), train_(train), test_(test), recipe_(recipe), seed_(seed), fresh_(fresh) {
+    if (!fresh) train_.build_variants(recipe_, seed_);
+  }
 
   int64_t num_train() const override { return train_.size(); }
 

@@ -66,8 +66,16 @@ class MeshSplit {
   // variants drawn by (seed, epoch, i) (0 is the clean mesh); with fresh = true a
   // new augmentation each epoch. Safe to call for distinct i in parallel.
   const MeshInput& training_variant(int64_t i, int epoch, const TrainRecipe& recipe, uint64_t seed, bool fresh);
+  // Builds every cached variant now (in parallel): the same ones training_variant
+  // would build on first use. Built up front, the long-lived variants do not
+  // interleave with a training step's temporaries on the heap, which left
+  // glibc's heap fragmented: shrec_16 grew to ~8 GB over its 200 epochs, where
+  // the variants themselves take ~0.6 GB (68 KB each).
+  void build_variants(const TrainRecipe& recipe, uint64_t seed);
 
  private:
+  const MeshInput& cached_variant(int64_t i, int k, const TrainRecipe& recipe, uint64_t seed);
+
   NetConfig config_;
   mesh::FeatureStats stats_;
   std::vector<MeshExample> examples_;
