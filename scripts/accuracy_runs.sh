@@ -92,23 +92,30 @@ run_ref() {  # JOB MODEL SAMPLE SEED EPOCHS
     --seed "$4" --epochs "$5" --checkpoint "$runs/$1.pt" "${stop_args[@]}" >> "$runs/$1.jsonl" 2>> "$runs/$1.log"
 }
 
-[ $# -gt 0 ] || { echo "usage: bash scripts/accuracy_runs.sh JOB... | list" >&2; exit 2; }
-if [ "$1" = list ]; then
-  echo "$jobs_list" | tr ' ' '\n'
-  exit 0
-fi
-for job in "$@"; do
-  job_spec "$job" > /dev/null || { echo "accuracy_runs: no job '$job' (see: list)" >&2; exit 2; }
-done
-[ -x "$geograd" ] || { echo "accuracy_runs: no $geograd (bash scripts/demo.sh builds it; or set GEOGRAD)" >&2; exit 1; }
-mkdir -p "$runs"
-if [ "${PARALLEL:-1}" -gt 1 ] && [ $# -gt 1 ]; then
-  # Each job in a child run of this script, at most PARALLEL at once.
-  printf '%s\n' "$@" | PARALLEL=1 xargs -P "$PARALLEL" -n 1 bash "${BASH_SOURCE[0]}"
-  exit $?
-fi
-for job in "$@"; do
-  read -r kind a b seed e5 e6 <<< "$(job_spec "$job")"
-  echo "$job: $(date -u '+%Y-%m-%d %H:%M UTC') $kind $a on $b, seed $seed ${e5:-} ${e6:-}" | tee -a "$runs/$job.log" >&2
-  if [ "$kind" = geograd ]; then run_geograd "$job" "$a" "$b" "$seed" "${e5:-}" "${e6:-}"; else run_ref "$job" "$a" "$b" "$seed" "$e5"; fi
-done
+# All of the work is in main, read whole before it starts: bash reads a script
+# from its file as it goes, so a long run would otherwise pick up edits made to
+# this file while it runs.
+main() {
+  [ $# -gt 0 ] || { echo "usage: bash scripts/accuracy_runs.sh JOB... | list" >&2; exit 2; }
+  if [ "$1" = list ]; then
+    echo "$jobs_list" | tr ' ' '\n'
+    exit 0
+  fi
+  for job in "$@"; do
+    job_spec "$job" > /dev/null || { echo "accuracy_runs: no job '$job' (see: list)" >&2; exit 2; }
+  done
+  [ -x "$geograd" ] || { echo "accuracy_runs: no $geograd (bash scripts/demo.sh builds it; or set GEOGRAD)" >&2; exit 1; }
+  mkdir -p "$runs"
+  if [ "${PARALLEL:-1}" -gt 1 ] && [ $# -gt 1 ]; then
+    # Each job in a child run of this script, at most PARALLEL at once.
+    printf '%s\n' "$@" | PARALLEL=1 xargs -P "$PARALLEL" -n 1 bash "${BASH_SOURCE[0]}"
+    exit $?
+  fi
+  for job in "$@"; do
+    read -r kind a b seed e5 e6 <<< "$(job_spec "$job")"
+    echo "$job: $(date -u '+%Y-%m-%d %H:%M UTC') $kind $a on $b, seed $seed ${e5:-} ${e6:-}" | tee -a "$runs/$job.log" >&2
+    if [ "$kind" = geograd ]; then run_geograd "$job" "$a" "$b" "$seed" "${e5:-}" "${e6:-}"; else run_ref "$job" "$a" "$b" "$seed" "$e5"; fi
+  done
+}
+
+main "$@"; exit $?

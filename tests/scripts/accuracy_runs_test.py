@@ -1,13 +1,15 @@
 """scripts/accuracy_runs.sh with a stand-in for the geograd binary (a script that
 logs its arguments and the time, then sleeps 2 s): the command each job runs, --resume once a
 last checkpoint exists, the bf16 job's --precision, PARALLEL=2 running two jobs at
-once, an unknown job refused before anything runs. Run by ctest
+once, an unknown job refused before anything runs, and a run unaffected by edits to the
+script made while it runs (on a copy of the script). Run by ctest
 (scripts.accuracy_runs)."""
 import os
 import stat
 import subprocess
 import sys
 import tempfile
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCRIPT = os.path.join(ROOT, "scripts", "accuracy_runs.sh")
@@ -64,6 +66,24 @@ def main():
         # Each job sleeps 2 s: one after another, every start would be >= 2 s after the last.
         assert starts[1] - starts[0] < 1.5, "the first two jobs run together: %s" % starts
         assert starts[2] - starts[0] > 1.9, "the third waits for a free slot: %s" % starts
+        # A copy of the runner, rewritten while a job runs: lines added at its top
+        # shift every offset, and the rest of the run must not notice.
+        os.makedirs(os.path.join(d, "scripts"))
+        copy = os.path.join(d, "scripts", "accuracy_runs.sh")
+        text = open(SCRIPT).read()
+        open(copy, "w").write(text)
+        os.remove(log)
+        p = subprocess.Popen(["bash", copy, "meshcnn-coseg-vases", "meshcnn-coseg-chairs"], env=env,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        for _ in range(100):
+            if calls(log):
+                break
+            time.sleep(0.05)
+        with open(copy, "w") as f:
+            f.write("\n".join("# padding line %d" % i for i in range(40)) + "\n" + text + "\necho EDITED >&2\n")
+        out, err = p.communicate(timeout=60)
+        assert p.returncode == 0 and "EDITED" not in err, (p.returncode, err)
+        assert len(calls(log)) == 2, calls(log)
     print("accuracy_runs.sh: ok")
 
 
