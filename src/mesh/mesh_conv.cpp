@@ -151,15 +151,15 @@ void permute_taps(const T* w, T* out, int64_t O, int64_t C, bool to_taps) {
 
 Tensor MeshConv::forward(const Tensor& input, const Tensor& neighbours, const Tensor& weight, const Tensor& bias) {
   check_inputs(input, neighbours, weight, bias);
-  x = input, gemm = neighbours, w = weight, has_bias = bias.defined();
-  const ConvDims d = conv_dims(x, w);
+  x = input, gemm = neighbours, has_bias = bias.defined();
+  const ConvDims d = conv_dims(x, weight);
   Tensor out = Tensor::empty(Shape{d.B, d.E, d.O}, x.dtype());
+  w_taps = Tensor::empty(weight.shape(), x.dtype());
   dispatch_floating(x.dtype(), name, [&](auto zero_value) {
     using T = decltype(zero_value);
     const T* px = x.data<T>();
-    std::vector<T> w_taps(static_cast<size_t>(d.O * d.K));
-    permute_taps(w.data<T>(), w_taps.data(), d.O, d.C, true);
-    const T* pw = w_taps.data();
+    permute_taps(weight.data<T>(), w_taps.data<T>(), d.O, d.C, true);
+    const T* pw = w_taps.data<T>();
     const T* pb = has_bias ? bias.data<T>() : nullptr;
     const int32_t* pn = gemm.data<int32_t>();
     T* po = out.data<T>();
@@ -182,16 +182,14 @@ Tensor MeshConv::forward(const Tensor& input, const Tensor& neighbours, const Te
 }
 
 std::vector<Tensor> MeshConv::backward(const Tensor& g, Needs need) {
-  const ConvDims d = conv_dims(x, w);
+  const ConvDims d = conv_dims(x, w_taps);
   const bool want_x = need[0], want_w = need[2], want_b = has_bias && need[3];
   const int64_t groups = std::max<int64_t>(1, std::min(d.B, kMaxGroups));
   Tensor gx, gw, gb;
   dispatch_floating(x.dtype(), name, [&](auto zero_value) {
     using T = decltype(zero_value);
     const T* px = x.data<T>();
-    std::vector<T> w_taps(static_cast<size_t>(d.O * d.K));
-    permute_taps(w.data<T>(), w_taps.data(), d.O, d.C, true);
-    const T* pw = w_taps.data();
+    const T* pw = w_taps.data<T>();
     const T* pg = g.data<T>();
     const int32_t* pn = gemm.data<int32_t>();
     if (want_x) gx = Tensor::zeros(x.shape(), x.dtype());
@@ -244,8 +242,8 @@ std::vector<Tensor> MeshConv::backward(const Tensor& g, Needs need) {
       return out;
     };
     if (want_w) {
-      const Tensor taps = reduce(part_w, w.shape());
-      gw = Tensor::empty(w.shape(), x.dtype());
+      const Tensor taps = reduce(part_w, w_taps.shape());
+      gw = Tensor::empty(w_taps.shape(), x.dtype());
       permute_taps(taps.data<T>(), gw.data<T>(), d.O, d.C, false);
     }
     if (want_b) gb = reduce(part_b, Shape{d.O});

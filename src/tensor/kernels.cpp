@@ -181,7 +181,7 @@ template <class T>
 SharedB<T>::SharedB(bool trans_b, int64_t k, int64_t n, const T* b, int64_t ldb, int64_t typical_m)
     : trans_b_(trans_b), k_(k), n_(n), ldb_(ldb), b_(b) {
   if constexpr (std::is_same_v<T, float>) {
-    if (use_bf16_gemm(typical_m, n, k)) packed_ = std::make_shared<const Bf16PackedB>(trans_b, k, n, b, ldb);
+    if (use_bf16_gemm(typical_m, n, k)) packed_ = std::make_unique<const Bf16PackedB>(trans_b, k, n, b, ldb);
   }
 }
 

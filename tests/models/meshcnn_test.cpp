@@ -183,12 +183,14 @@ TEST(MeshCnnData, VariantsBuiltUpFrontAreTheOnesBuiltOnFirstUse) {
   const mesh::FeatureStats stats = mesh::compute_feature_stats(first_meshes(listing, 4), net.ninput_edges);
   mesh::MeshDataset few = listing;
   few.samples.resize(4);
-  TrainRecipe recipe = find_preset("shrec_16").recipe;
-  recipe.num_aug = 5;
+  TrainRecipe recipe = find_preset("shrec_16").recipe;  // 20 variants: 12 epochs cannot draw them all
   MeshSplit lazy(few, net, stats), upfront(few, net, stats);
-  upfront.build_variants(recipe, 7);
+  upfront.build_variants(recipe, 7, 1, 12);
+  const int64_t built = upfront.variants_built();
+  EXPECT_GT(built, 0);
+  EXPECT_LT(built, static_cast<int64_t>(few.samples.size()) * (recipe.num_aug - 1)) << "only the variants epochs 1..12 draw";
   int augmented = 0;
-  for (int epoch = 0; epoch < 12; ++epoch)
+  for (int epoch = 1; epoch <= 12; ++epoch)
     for (int64_t i = 0; i < lazy.size(); ++i) {
       const MeshInput& a = lazy.training_variant(i, epoch, recipe, 7, false);
       const MeshInput& b = upfront.training_variant(i, epoch, recipe, 7, false);
@@ -197,4 +199,6 @@ TEST(MeshCnnData, VariantsBuiltUpFrontAreTheOnesBuiltOnFirstUse) {
       augmented += &a != &lazy[i].clean;
     }
   EXPECT_GT(augmented, 24) << "most draws should be augmented variants, not the clean mesh";
+  EXPECT_EQ(upfront.variants_built(), built) << "a training epoch built a variant the up-front build missed";
+  EXPECT_EQ(lazy.variants_built(), built);
 }

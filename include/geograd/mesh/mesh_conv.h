@@ -33,7 +33,8 @@ namespace ops {
 // W3 |x[a] - x[c]| + W4 |x[b] - x[d]| + bias.
 struct MeshConv {
   static constexpr const char* name = "mesh_conv";
-  Tensor x, gemm, w;
+  Tensor x, gemm;
+  Tensor w_taps;  // the weight with its columns in tap order (k * C + c), for both passes
   bool has_bias = false;
   Tensor forward(const Tensor& input, const Tensor& neighbours, const Tensor& weight, const Tensor& bias);
   std::vector<Tensor> backward(const Tensor& g, Needs n);

@@ -112,7 +112,7 @@ class SharedB {
   bool trans_b_;
   int64_t k_, n_, ldb_;
   const T* b_;
-  std::shared_ptr<const Bf16PackedB> packed_;  // float in bf16 precision only
+  std::unique_ptr<const Bf16PackedB> packed_;  // float in bf16 precision only
 };
 extern template class SharedB<float>;
 extern template class SharedB<double>;

@@ -100,27 +100,43 @@ const MeshInput& MeshSplit::training_variant(int64_t i, int epoch, const TrainRe
     fresh_[i] = prepare_input(examples_[i].path, config_, stats_, recipe.augment, &rng);
     return fresh_[i];
   }
-  if (recipe.num_aug <= 1) return examples_[i].clean;
-  const int k = static_cast<int>(hash_draw(mesh_seed ^ 0xa5a5a5a5ull, static_cast<uint64_t>(epoch)) % recipe.num_aug);
-  return k == 0 ? examples_[i].clean : cached_variant(i, k, recipe, seed);
+  const int k = cached_index(mesh_seed, epoch, recipe);
+  return k == 0 ? examples_[i].clean : cached_variant(i, k, recipe, mesh_seed);
 }
 
-const MeshInput& MeshSplit::cached_variant(int64_t i, int k, const TrainRecipe& recipe, uint64_t seed) {
+int MeshSplit::cached_index(uint64_t mesh_seed, int epoch, const TrainRecipe& recipe) {
+  if (recipe.num_aug <= 1) return 0;
+  return static_cast<int>(hash_draw(mesh_seed ^ 0xa5a5a5a5ull, static_cast<uint64_t>(epoch)) % recipe.num_aug);
+}
+
+const MeshInput& MeshSplit::cached_variant(int64_t i, int k, const TrainRecipe& recipe, uint64_t mesh_seed) {
   std::vector<MeshInput>& slots = cache_[i];
   if (slots.empty()) slots.resize(recipe.num_aug);
   if (slots[k].features.empty()) {
-    Rng rng(hash_draw(hash_draw(seed, static_cast<uint64_t>(i)), static_cast<uint64_t>(k)));
+    Rng rng(hash_draw(mesh_seed, static_cast<uint64_t>(k)));
     slots[k] = prepare_input(examples_[i].path, config_, stats_, recipe.augment, &rng);
   }
   return slots[k];
 }
 
-void MeshSplit::build_variants(const TrainRecipe& recipe, uint64_t seed) {
+void MeshSplit::build_variants(const TrainRecipe& recipe, uint64_t seed, int first_epoch, int last_epoch) {
   if (!recipe.augment.any() || recipe.num_aug <= 1) return;
   parallel_for(size(), 1, [&](int64_t b, int64_t e) {
-    for (int64_t i = b; i < e; ++i)
-      for (int k = 1; k < recipe.num_aug; ++k) cached_variant(i, k, recipe, seed);
+    for (int64_t i = b; i < e; ++i) {
+      const uint64_t mesh_seed = hash_draw(seed, static_cast<uint64_t>(i));
+      for (int epoch = first_epoch; epoch <= last_epoch; ++epoch) {
+        const int k = cached_index(mesh_seed, epoch, recipe);
+        if (k > 0) cached_variant(i, k, recipe, mesh_seed);
+      }
+    }
   });
+}
+
+int64_t MeshSplit::variants_built() const {
+  int64_t n = 0;
+  for (const std::vector<MeshInput>& slots : cache_)
+    for (const MeshInput& v : slots) n += !v.features.empty();
+  return n;
 }
 
 mesh::MeshDataset list_split(const NetConfig& config, const std::string& root, const std::string& split,

@@ -1,5 +1,6 @@
 #include "geograd/models/meshcnn/train.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "geograd/core/parallel.h"
@@ -16,9 +17,7 @@ class MeshCnnTask : public train::Task {
  public:
   MeshCnnTask(MeshModel& model, MeshSplit& train, MeshSplit& test, const TrainRecipe& recipe, uint64_t seed,
               bool fresh)
-      : model_(model), train_(train), test_(test), recipe_(recipe), seed_(seed), fresh_(fresh) {
-    if (!fresh) train_.build_variants(recipe_, seed_);
-  }
+      : model_(model), train_(train), test_(test), recipe_(recipe), seed_(seed), fresh_(fresh) {}
 
   int64_t num_train() const override { return train_.size(); }
 
@@ -159,6 +158,9 @@ train::TrainSummary train_meshcnn(const TrainRequest& req) {
   train::TrainerOptions opt;
   opt.epochs = recipe.epochs();
   if (req.stop_after) opt.stop_after = *req.stop_after;
+  const int last_epoch = opt.stop_after > 0 ? std::min(opt.stop_after, opt.epochs) : opt.epochs;
+  if (!req.fresh_augment)
+    train_split.build_variants(recipe, req.seed, static_cast<int>(scheduler.epoch()) + 1, last_epoch);
   opt.batch_size = recipe.batch_size;
   opt.seed = req.seed;
   opt.out_path = req.out_path;

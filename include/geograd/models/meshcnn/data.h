@@ -1,11 +1,10 @@
 #pragma once
 // MeshCNN datasets in memory: every mesh prepared once (features normalised with
 // the training statistics, level-0 topology, labels), training meshes with a
-// fixed number of augmented variants built on first use (the reference's 20
-// cached variants, variant 0 clean) or fresh draws every epoch, and batching
-// into the (B, ninput_edges, 5) tensors the networks take.
+// fixed number of cached augmented variants (the reference's 20, variant 0
+// clean) or fresh draws every epoch, and batching into the (B, ninput_edges, 5)
+// tensors the networks take.
 #include <cstdint>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -66,15 +65,19 @@ class MeshSplit {
   // variants drawn by (seed, epoch, i) (0 is the clean mesh); with fresh = true a
   // new augmentation each epoch. Safe to call for distinct i in parallel.
   const MeshInput& training_variant(int64_t i, int epoch, const TrainRecipe& recipe, uint64_t seed, bool fresh);
-  // Builds every cached variant now (in parallel): the same ones training_variant
-  // would build on first use. Built up front, the long-lived variants do not
-  // interleave with a training step's temporaries on the heap, which left
-  // glibc's heap fragmented: shrec_16 grew to ~8 GB over its 200 epochs, where
-  // the variants themselves take ~0.6 GB (68 KB each).
-  void build_variants(const TrainRecipe& recipe, uint64_t seed);
+  // Builds now (in parallel) the cached variants that epochs first_epoch ..
+  // last_epoch draw: the same ones training_variant would build on first use.
+  // Built up front, the long-lived variants do not interleave with a training
+  // step's temporaries on the heap, which left glibc's heap fragmented: shrec_16
+  // grew to ~8 GB over its 200 epochs, where the variants themselves take
+  // ~0.6 GB (68 KB each).
+  void build_variants(const TrainRecipe& recipe, uint64_t seed, int first_epoch, int last_epoch);
+  int64_t variants_built() const;
 
  private:
-  const MeshInput& cached_variant(int64_t i, int k, const TrainRecipe& recipe, uint64_t seed);
+  // Which of the num_aug cached variants (0 = clean) a mesh uses in an epoch.
+  static int cached_index(uint64_t mesh_seed, int epoch, const TrainRecipe& recipe);
+  const MeshInput& cached_variant(int64_t i, int k, const TrainRecipe& recipe, uint64_t mesh_seed);
 
   NetConfig config_;
   mesh::FeatureStats stats_;
