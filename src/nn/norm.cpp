@@ -12,14 +12,16 @@ void check_channels(const Tensor& x, int64_t channels, const char* layer) {
 }
 }  // namespace
 
+void NormLayer::register_affine(int64_t channels) {
+  weight = register_parameter("weight", Tensor::ones(Shape{channels}));
+  bias = register_parameter("bias", Tensor::zeros(Shape{channels}));
+}
+
 BatchNorm::BatchNorm(int64_t c, const BatchNormOptions& o) : num_features(c), options(o) {
   GEOGRAD_CHECK(c > 0, "BatchNorm: num_features must be positive, got ", c);
   GEOGRAD_CHECK(!o.momentum || (*o.momentum >= 0 && *o.momentum <= 1), "BatchNorm: momentum must be in [0, 1], got ",
                 o.momentum.value_or(0));
-  if (o.affine) {
-    weight = register_parameter("weight", Tensor::ones(Shape{c}));
-    bias = register_parameter("bias", Tensor::zeros(Shape{c}));
-  }
+  if (o.affine) register_affine(c);
   if (o.track_running_stats) {
     running_mean = register_buffer("running_mean", Tensor::zeros(Shape{c}));
     running_var = register_buffer("running_var", Tensor::ones(Shape{c}));
@@ -44,10 +46,7 @@ GroupNorm::GroupNorm(int64_t groups, int64_t channels, double eps, bool affine)
     : num_groups(groups), num_channels(channels), eps(eps) {
   GEOGRAD_CHECK(groups > 0 && channels > 0 && channels % groups == 0, "GroupNorm: ", channels,
                 " channels do not split into ", groups, " groups");
-  if (affine) {
-    weight = register_parameter("weight", Tensor::ones(Shape{channels}));
-    bias = register_parameter("bias", Tensor::zeros(Shape{channels}));
-  }
+  if (affine) register_affine(channels);
 }
 
 Tensor GroupNorm::forward(const Tensor& x, const NormFusion& fused) {
@@ -57,10 +56,7 @@ Tensor GroupNorm::forward(const Tensor& x, const NormFusion& fused) {
 
 InstanceNorm::InstanceNorm(int64_t c, double eps, bool affine) : num_features(c), eps(eps) {
   GEOGRAD_CHECK(c > 0, "InstanceNorm: num_features must be positive, got ", c);
-  if (affine) {
-    weight = register_parameter("weight", Tensor::ones(Shape{c}));
-    bias = register_parameter("bias", Tensor::zeros(Shape{c}));
-  }
+  if (affine) register_affine(c);
 }
 
 Tensor InstanceNorm::forward(const Tensor& x, const NormFusion& fused) {
@@ -70,10 +66,7 @@ Tensor InstanceNorm::forward(const Tensor& x, const NormFusion& fused) {
 
 LayerNorm::LayerNorm(int64_t d, double eps, bool affine) : normalized_size(d), eps(eps) {
   GEOGRAD_CHECK(d > 0, "LayerNorm: normalized size must be positive, got ", d);
-  if (affine) {
-    weight = register_parameter("weight", Tensor::ones(Shape{d}));
-    bias = register_parameter("bias", Tensor::zeros(Shape{d}));
-  }
+  if (affine) register_affine(d);
 }
 
 Tensor LayerNorm::forward(const Tensor& x, const NormFusion& fused) {

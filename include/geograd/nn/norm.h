@@ -21,6 +21,12 @@ class NormLayer : public Layer {
  public:
   Tensor forward(const Tensor& x) override { return forward(x, NormFusion{}); }
   virtual Tensor forward(const Tensor& x, const NormFusion& fused) = 0;
+
+  Tensor weight, bias;  // (C) affine parameters, undefined without affine
+
+ protected:
+  // weight = 1, bias = 0 over `channels`, as torch initialises them.
+  void register_affine(int64_t channels);
 };
 
 struct BatchNormOptions {
@@ -40,8 +46,7 @@ class BatchNorm : public NormLayer {
 
   int64_t num_features;
   BatchNormOptions options;
-  Tensor weight, bias;                                          // undefined without affine
-  Tensor running_mean, running_var, num_batches_tracked;        // undefined without tracking
+  Tensor running_mean, running_var, num_batches_tracked;  // undefined without tracking
 };
 
 class GroupNorm : public NormLayer {
@@ -52,7 +57,6 @@ class GroupNorm : public NormLayer {
 
   int64_t num_groups, num_channels;
   double eps;
-  Tensor weight, bias;
 };
 
 class InstanceNorm : public NormLayer {
@@ -63,7 +67,6 @@ class InstanceNorm : public NormLayer {
 
   int64_t num_features;
   double eps;
-  Tensor weight, bias;
 };
 
 class LayerNorm : public NormLayer {
@@ -74,7 +77,6 @@ class LayerNorm : public NormLayer {
 
   int64_t normalized_size;
   double eps;
-  Tensor weight, bias;
 };
 
 }  // namespace geograd::nn
