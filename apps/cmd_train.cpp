@@ -18,7 +18,7 @@ namespace {
 struct Options {
   models::meshcnn::TrainRequest req;
   std::string feature_mode = "parity", pool_mode = "parity";
-  int epochs = 0, batch = 0, num_aug = 0, resblocks = -1, stop_after = 0, points = 0, k = 0;
+  int epochs = 0, decay_epochs = -1, batch = 0, num_aug = 0, resblocks = -1, stop_after = 0, points = 0, k = 0;
   double lr = 0;
   bool json = false;
 };
@@ -33,6 +33,7 @@ train::TrainSummary train_mesh_model(const Options& o, const CLI::App& sub, bool
   refuse(sub, {"--points", "--k"}, o.req.preset, "MeshCNN");
   models::meshcnn::TrainRequest req = o.req;
   if (o.epochs) req.epochs = o.epochs;
+  if (o.decay_epochs >= 0) req.decay_epochs = o.decay_epochs;
   if (o.batch) req.batch_size = o.batch;
   if (o.lr > 0) req.lr = o.lr;
   if (o.num_aug) req.num_aug = o.num_aug;
@@ -45,7 +46,7 @@ train::TrainSummary train_mesh_model(const Options& o, const CLI::App& sub, bool
 }
 
 train::TrainSummary train_point_model(const Options& o, const CLI::App& sub, bool quiet) {
-  refuse(sub, {"--num-aug", "--ncf", "--pool-res", "--resblocks", "--fresh-augment", "--features", "--pool"},
+  refuse(sub, {"--decay-epochs", "--num-aug", "--ncf", "--pool-res", "--resblocks", "--fresh-augment", "--features", "--pool"},
          o.req.preset, "point-model");
   models::points::PointTrainRequest req;
   req.preset = o.req.preset;
@@ -104,6 +105,10 @@ Command add_train_command(CLI::App& app, const Globals& globals) {
                   "Total epochs (MeshCNN: half at the initial lr, half decaying to 0; point models: the schedule's "
                   "length)")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--decay-epochs", opt->decay_epochs,
+                  "MeshCNN: of the epochs, how many decay the lr linearly to 0 (the reference's niter_decay; "
+                  "default: half)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--batch", opt->batch, "Meshes or clouds per batch")->check(CLI::PositiveNumber);
   sub->add_option("--lr", opt->lr, "Initial learning rate")->check(CLI::PositiveNumber);
   sub->add_option("--points", opt->points, "Point models: points per cloud")->check(CLI::PositiveNumber);

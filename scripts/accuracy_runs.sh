@@ -26,17 +26,20 @@ python="${PYTHON:-/work/venv/bin/python}"
 threads="${THREADS:-1}"
 jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 
-# JOB -> "geograd PRESET DATASET SEED [PRECISION [EPOCHS]]" or "ref MODEL SAMPLE SEED
-# EPOCHS" (SAMPLE: a `geograd sample` file made on first use, named after its
-# dataset and task; PRECISION: geograd's --precision, fp32 when absent; EPOCHS: the
-# schedule's length, the preset's when absent or "-"; a reference job states it,
-# the same as its geograd twin's). The -e60 pairs are DGCNN's recipe on a 60-epoch
-# cosine schedule, both sides: the reference's 250 epochs take ~12 h of one core.
+# JOB -> "geograd PRESET DATASET SEED [PRECISION [EPOCHS [DECAY]]]" or "ref MODEL
+# SAMPLE SEED EPOCHS" (SAMPLE: a `geograd sample` file made on first use, named after
+# its dataset and task; PRECISION: geograd's --precision, fp32 when absent; EPOCHS:
+# the schedule's length, the preset's when absent or "-"; a reference job states it,
+# the same as its geograd twin's; DECAY: MeshCNN's --decay-epochs). The -e60 pairs
+# are DGCNN's recipe on a 60-epoch cosine schedule, both sides: the reference's 250
+# epochs take ~12 h of one core. meshcnn-human-seg-e600 is the reference's own
+# human_seg schedule (niter 100, niter_decay 500), the preset's being 100 + 100.
 job_spec() {
   case "$1" in
     meshcnn-shrec16)        echo "geograd shrec_16 shrec_16 1" ;;
     meshcnn-shrec16-bf16)   echo "geograd shrec_16 shrec_16 1 bf16" ;;
     meshcnn-human-seg)      echo "geograd human_seg human_seg 0" ;;
+    meshcnn-human-seg-e600) echo "geograd human_seg human_seg 0 fp32 600 500" ;;
     meshcnn-coseg-vases)    echo "geograd coseg_vases coseg_vases 0" ;;
     meshcnn-coseg-chairs)   echo "geograd coseg_chairs coseg_chairs 0" ;;
     meshcnn-coseg-aliens)   echo "geograd coseg_aliens coseg_aliens 0" ;;
@@ -53,16 +56,17 @@ job_spec() {
     *) return 1 ;;
   esac
 }
-jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-aliens
+jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-aliens
 pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 pointnet2-cls-shrec16 pointnet2-seg-human dgcnn-seg-human
 ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-pointnet2-cls-shrec16"
 
 stop_args=()
 [ -n "${STOP_AFTER:-}" ] && stop_args=(--stop-after "$STOP_AFTER")
 
-run_geograd() {  # JOB PRESET DATASET SEED [PRECISION [EPOCHS]]
+run_geograd() {  # JOB PRESET DATASET SEED [PRECISION [EPOCHS [DECAY]]]
   local out="$runs/$1.safetensors" resume=() precision=(--precision "${5:-fp32}") epochs=()
   [ -n "${6:-}" ] && [ "$6" != - ] && epochs=(--epochs "$6")
+  [ -n "${7:-}" ] && epochs+=(--decay-epochs "$7")
   [ -f "$runs/$1.last.safetensors" ] && resume=(--resume "$runs/$1.last.safetensors")
   local status=0
   nice -n 19 "$geograd" --threads "$threads" "${precision[@]}" train --preset "$2" --data "$data/$3" --out "$out" --seed "$4" "${epochs[@]}" \
@@ -112,9 +116,13 @@ main() {
     exit $?
   fi
   for job in "$@"; do
-    read -r kind a b seed e5 e6 <<< "$(job_spec "$job")"
-    echo "$job: $(date -u '+%Y-%m-%d %H:%M UTC') $kind $a on $b, seed $seed ${e5:-} ${e6:-}" | tee -a "$runs/$job.log" >&2
-    if [ "$kind" = geograd ]; then run_geograd "$job" "$a" "$b" "$seed" "${e5:-}" "${e6:-}"; else run_ref "$job" "$a" "$b" "$seed" "$e5"; fi
+    read -r kind a b seed e5 e6 e7 <<< "$(job_spec "$job")"
+    echo "$job: $(date -u '+%Y-%m-%d %H:%M UTC') $kind $a on $b, seed $seed ${e5:-} ${e6:-} ${e7:-}" | tee -a "$runs/$job.log" >&2
+    if [ "$kind" = geograd ]; then
+      run_geograd "$job" "$a" "$b" "$seed" "${e5:-}" "${e6:-}" "${e7:-}"
+    else
+      run_ref "$job" "$a" "$b" "$seed" "$e5"
+    fi
   done
 }
 

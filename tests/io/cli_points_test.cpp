@@ -187,6 +187,7 @@ TEST_F(CliPoints, BadInputGetsTheDocumentedExitCodes) {
   const std::string out = " --out '" + dir.file("x.safetensors") + "'";
   fails("train --preset pointnet-cls --data '" + toy() + "'" + out + " --ncf 16", 1, "--ncf does not apply");
   fails("train --preset shrec_16 --data '" + toy() + "'" + out + " --points 64", 1, "--points does not apply");
+  fails("train --preset dgcnn-cls --data '" + toy() + "'" + out + " --decay-epochs 2", 1, "--decay-epochs does not apply");
   fails("train --preset nope --data '" + toy() + "'" + out, 1, "dgcnn-cls");
   fails("train --preset dgcnn-cls --data '" + toy() + "'" + out + " --points 32 --k 40", 1, "k = 40");
   fails("train --preset dgcnn-cls --data '" + toy() + "'" + out + " --points 0", 2, "usage error");

@@ -158,6 +158,21 @@ TEST(MeshCnnTraining, LearnsTheShippedSubset) {
   EXPECT_DOUBLE_EQ(evaluate(*best.net, test, 16).accuracy, s.best_accuracy);
 }
 
+TEST(MeshCnnTraining, DecayEpochsSplitTheSchedule) {
+  // The reference's 'lambda' policy with niter = epochs - decay: the lr holds for
+  // niter - 1 epochs, then falls by 1 / (niter_decay + 1) per epoch to 0 in the last.
+  std::filesystem::create_directories(kOut);
+  TrainRequest req = small_run(kOut + "/decay.safetensors", 5);
+  req.decay_epochs = 3;
+  const train::TrainSummary s = train_meshcnn(req);
+  ASSERT_EQ(s.epochs.size(), 5u);
+  const double lr = *req.lr;
+  const double factor[] = {1.0, 0.75, 0.5, 0.25, 0.0};
+  for (int e = 0; e < 5; ++e) EXPECT_DOUBLE_EQ(s.epochs[e].lr, factor[e] * lr) << "epoch " << e + 1;
+  req.decay_epochs = 5;
+  EXPECT_THROW(train_meshcnn(req), Error);
+}
+
 TEST(MeshCnnTraining, ResumeContinuesBitForBit) {
   std::filesystem::create_directories(kOut);
   train_meshcnn(small_run(kOut + "/straight.safetensors", 4));

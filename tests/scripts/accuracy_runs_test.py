@@ -1,6 +1,6 @@
 """scripts/accuracy_runs.sh with a stand-in for the geograd binary (a script that
 logs its arguments and the time, then sleeps 2 s): the command each job runs, --resume once a
-last checkpoint exists, the bf16 job's --precision, PARALLEL=2 running two jobs at
+last checkpoint exists, the bf16 job's --precision, a schedule's --epochs and --decay-epochs, PARALLEL=2 running two jobs at
 once, an unknown job refused before anything runs, and a run unaffected by edits to the
 script made while it runs (on a copy of the script). Run by ctest
 (scripts.accuracy_runs)."""
@@ -48,6 +48,11 @@ def main():
         want = ("--threads 1 --precision bf16 train --preset shrec_16 --data %s/shrec_16 --out %s/"
                 "meshcnn-shrec16-bf16.safetensors --seed 1" % (env["DATA"], runs))
         assert args == want, args
+
+        os.remove(log)
+        run(env, "meshcnn-human-seg-e600")
+        (_, args), = calls(log)
+        assert args.endswith("--seed 0 --epochs 600 --decay-epochs 500"), args
 
         open(os.path.join(runs, "meshcnn-shrec16-bf16.last.safetensors"), "w").close()
         os.remove(log)

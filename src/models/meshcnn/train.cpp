@@ -110,10 +110,14 @@ train::TrainSummary train_meshcnn(const TrainRequest& req) {
       GEOGRAD_CHECK(ch % net.num_groups == 0, "--ncf ", ch, " is not a multiple of the ", net.num_groups,
                     " groups of the group norm");
   TrainRecipe recipe = preset.recipe;
-  if (req.epochs) {
-    GEOGRAD_CHECK(*req.epochs >= 1, "--epochs must be at least 1");
-    recipe.niter = (*req.epochs + 1) / 2;
-    recipe.niter_decay = *req.epochs - recipe.niter;
+  if (req.epochs || req.decay_epochs) {
+    const int total = req.epochs.value_or(recipe.epochs());
+    GEOGRAD_CHECK(total >= 1, "--epochs must be at least 1");
+    const int decay = req.decay_epochs.value_or(total / 2);
+    GEOGRAD_CHECK(decay >= 0 && decay < total, "--decay-epochs ", decay, " must be at least 0 and below the ", total,
+                  " epochs of the schedule");
+    recipe.niter = total - decay;
+    recipe.niter_decay = decay;
   }
   if (req.batch_size) recipe.batch_size = *req.batch_size;
   if (req.lr) recipe.lr = *req.lr;

@@ -15,7 +15,8 @@ struct TrainRequest {
   std::string preset;
   std::string data_dir;
   std::string out_path;              // MODEL.safetensors
-  std::optional<int> epochs;         // total; the schedule keeps half constant, half decaying
+  std::optional<int> epochs;         // total (default: the preset's)
+  std::optional<int> decay_epochs;   // of those, how many decay the lr linearly to 0 (default: half)
   std::optional<int> batch_size;
   std::optional<double> lr;
   std::optional<int> num_aug;
