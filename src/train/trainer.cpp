@@ -98,7 +98,7 @@ TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& sc
   Progress progress(opt.epochs, opt.quiet);
   TrainSummary summary;
   const auto start = std::chrono::steady_clock::now();
-  const int last_epoch = opt.stop_after > 0 ? std::min(opt.stop_after, opt.epochs) : opt.epochs;
+  const int last_epoch = opt.last_epoch();
   GEOGRAD_CHECK(scheduler.epoch() < last_epoch, "nothing to train: the run is at epoch ", scheduler.epoch(),
                 " and stops after epoch ", last_epoch);
   if (scheduler.epoch() > 0 && !opt.out_path.empty()) restore_history(opt.out_path, scheduler.epoch(), summary);

@@ -12,6 +12,7 @@
 // checkpoint, the metrics and the curves continue the run it resumes. The caching
 // allocator's parked blocks are released around each evaluation (training and
 // evaluation use different shapes; keeping both sets would add their peaks).
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -51,6 +52,8 @@ struct TrainerOptions {
   uint64_t seed = 0;
   std::string out_path;  // MODEL.safetensors; empty = write nothing
   bool quiet = false;
+  // The last epoch this run trains.
+  int last_epoch() const { return stop_after > 0 ? std::min(stop_after, epochs) : epochs; }
 };
 
 struct EpochRecord {

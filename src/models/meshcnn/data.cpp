@@ -94,7 +94,7 @@ MeshSplit::MeshSplit(const mesh::MeshDataset& listing, const NetConfig& config, 
 const MeshInput& MeshSplit::training_variant(int64_t i, int epoch, const TrainRecipe& recipe, uint64_t seed,
                                              bool fresh) {
   if (!recipe.augment.any()) return examples_[i].clean;
-  const uint64_t mesh_seed = hash_draw(seed, static_cast<uint64_t>(i));
+  const uint64_t mesh_seed = seed_of_mesh(seed, i);
   if (fresh) {
     Rng rng(hash_draw(mesh_seed, static_cast<uint64_t>(epoch)));
     fresh_[i] = prepare_input(examples_[i].path, config_, stats_, recipe.augment, &rng);
@@ -103,6 +103,8 @@ const MeshInput& MeshSplit::training_variant(int64_t i, int epoch, const TrainRe
   const int k = cached_index(mesh_seed, epoch, recipe);
   return k == 0 ? examples_[i].clean : cached_variant(i, k, recipe, mesh_seed);
 }
+
+uint64_t MeshSplit::seed_of_mesh(uint64_t seed, int64_t i) { return hash_draw(seed, static_cast<uint64_t>(i)); }
 
 int MeshSplit::cached_index(uint64_t mesh_seed, int epoch, const TrainRecipe& recipe) {
   if (recipe.num_aug <= 1) return 0;
@@ -123,7 +125,7 @@ void MeshSplit::build_variants(const TrainRecipe& recipe, uint64_t seed, int fir
   if (!recipe.augment.any() || recipe.num_aug <= 1) return;
   parallel_for(size(), 1, [&](int64_t b, int64_t e) {
     for (int64_t i = b; i < e; ++i) {
-      const uint64_t mesh_seed = hash_draw(seed, static_cast<uint64_t>(i));
+      const uint64_t mesh_seed = seed_of_mesh(seed, i);
       for (int epoch = first_epoch; epoch <= last_epoch; ++epoch) {
         const int k = cached_index(mesh_seed, epoch, recipe);
         if (k > 0) cached_variant(i, k, recipe, mesh_seed);

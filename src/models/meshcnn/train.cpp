@@ -1,6 +1,5 @@
 #include "geograd/models/meshcnn/train.h"
 
-#include <algorithm>
 #include <filesystem>
 
 #include "geograd/core/parallel.h"
@@ -162,9 +161,8 @@ train::TrainSummary train_meshcnn(const TrainRequest& req) {
   train::TrainerOptions opt;
   opt.epochs = recipe.epochs();
   if (req.stop_after) opt.stop_after = *req.stop_after;
-  const int last_epoch = opt.stop_after > 0 ? std::min(opt.stop_after, opt.epochs) : opt.epochs;
   if (!req.fresh_augment)
-    train_split.build_variants(recipe, req.seed, static_cast<int>(scheduler.epoch()) + 1, last_epoch);
+    train_split.build_variants(recipe, req.seed, static_cast<int>(scheduler.epoch()) + 1, opt.last_epoch());
   opt.batch_size = recipe.batch_size;
   opt.seed = req.seed;
   opt.out_path = req.out_path;

@@ -75,6 +75,8 @@ class MeshSplit {
   int64_t variants_built() const;
 
  private:
+  // The seed of mesh i's augmentations.
+  static uint64_t seed_of_mesh(uint64_t seed, int64_t i);
   // Which of the num_aug cached variants (0 = clean) a mesh uses in an epoch.
   static int cached_index(uint64_t mesh_seed, int epoch, const TrainRecipe& recipe);
   const MeshInput& cached_variant(int64_t i, int k, const TrainRecipe& recipe, uint64_t mesh_seed);
