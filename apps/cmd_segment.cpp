@@ -23,6 +23,7 @@ void segment_points(const std::string& model_path, const std::string& input, con
                     const Globals& globals) {
   models::points::PointModel model = models::points::load_point_model(model_path);
   const models::points::CloudSegmentation s = models::points::segment_file(model, input);
+  warn(globals, s.warnings);
   const std::vector<int32_t>& labels = s.is_mesh() ? s.face_labels : s.input_labels;
   // A mesh: OUT.ply with its faces coloured, and the points the model labelled beside it.
   const std::string points_ply = std::filesystem::path(ply).replace_extension(".points.ply").string();
@@ -46,6 +47,7 @@ void segment_points(const std::string& model_path, const std::string& input, con
     for (int32_t l : labels) names.push_back(model.class_names[l]);
     nlohmann::ordered_json j = {{"file", input}, {"ply", ply}};
     if (s.is_mesh()) j["points_ply"] = points_ply;
+    j["warnings"] = s.warnings;
     j["model_points"] = s.labels.size();
     j["legend"] = legend;
     j[s.is_mesh() ? "face_labels" : "point_labels"] = names;

@@ -23,6 +23,7 @@ namespace {
 
 const std::string kShrec = std::string(GEOGRAD_REPO_DATA) + "/shrec_16_mini";
 const std::string kHuman = std::string(GEOGRAD_REPO_DATA) + "/human_seg_mini";
+const std::string kQuads = std::string(GEOGRAD_TEST_DATA) + "/mesh/cube_quads.off";
 
 class CliPoints : public geograd::testing::CliFixture {
  protected:
@@ -58,6 +59,10 @@ TEST_F(CliPoints, TrainThenClassifyAndEvalAClassifier) {
   const Outcome text = geograd("classify --model '" + model + "' '" + toy() + "/disc/test/disc_0.xyz'");
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_TRUE(contains(text.out, "disc_0.xyz: ")) << text.out;
+  // A mesh read as points: what reading it repaired is named on stderr.
+  const Outcome quads = geograd("classify --model '" + model + "' '" + kQuads + "'");
+  ASSERT_EQ(quads.exit_code, 0) << quads.err;
+  EXPECT_TRUE(contains(quads.err, "geograd: warning: " + kQuads + ": 6 faces with more than 3 corners")) << quads.err;
 
   const Outcome e = geograd("eval --model '" + model + "' --data '" + toy() + "' --json");
   ASSERT_EQ(e.exit_code, 0) << e.err;
@@ -104,6 +109,7 @@ TEST_F(CliPoints, TrainThenSegmentAndEvalASegmenter) {
   EXPECT_EQ(j["legend"].size(), 8u);
   EXPECT_EQ(j["model_points"], 64);
   EXPECT_EQ(j["face_labels"].size(), static_cast<size_t>(faces));
+  EXPECT_EQ(j["warnings"].size(), 0u);
   int64_t total = 0;
   for (const auto& entry : j["legend"]) total += entry["faces"].get<int64_t>();
   EXPECT_EQ(total, faces);
@@ -115,6 +121,13 @@ TEST_F(CliPoints, TrainThenSegmentAndEvalASegmenter) {
   EXPECT_EQ(j["points_ply"], dir.file("human.points.ply"));
   EXPECT_TRUE(contains(points_header, "element vertex 64\n") && contains(points_header, "property int label\n"))
       << points_header;
+  const Outcome quads = geograd("segment --model '" + model + "' '" + kQuads + "' --out '" + dir.file("q.ply") +
+                                "' --json");
+  ASSERT_EQ(quads.exit_code, 0) << quads.err;
+  const nlohmann::json qj = nlohmann::json::parse(quads.out);
+  ASSERT_EQ(qj["warnings"].size(), 1u) << quads.out;
+  EXPECT_TRUE(contains(qj["warnings"][0].get<std::string>(), "split into triangles")) << quads.out;
+  EXPECT_EQ(qj["face_labels"].size(), 12u);
 
   // A point-cloud input: all of its 200 points are labelled, though the model takes 64.
   models::points::CloudOptions o;

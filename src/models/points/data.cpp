@@ -64,7 +64,9 @@ PointExample load_cloud(const io::PointCloud& cloud, const std::string& path, co
   check_sizes(path, o);
   if (cloud.is_mesh()) {
     std::vector<int32_t> face_of;
-    return sample_mesh(path, cloud.mesh.vertices, cloud.mesh.faces, o, face_of);
+    PointExample ex = sample_mesh(path, cloud.mesh.vertices, cloud.mesh.faces, o, face_of);
+    ex.warnings = cloud.mesh.warnings;
+    return ex;
   }
   io::validate_point_cloud(cloud.xyz, o.num_points, path);
   GEOGRAD_CHECK_AS(IoError, !o.need_normals || cloud.normals.defined(), path,

@@ -46,7 +46,9 @@ std::vector<CloudClassification> classify_files(PointModel& model, const std::ve
       load_all<PointExample>(paths, [&](const std::string& path) { return load_cloud(path, o); });
   std::vector<const PointExample*> ptrs;
   for (const PointExample& ex : clouds) ptrs.push_back(&ex);
-  return classifications(paths, predict(*model.net, ptrs, c, batch_size));
+  std::vector<CloudClassification> out = classifications(paths, predict(*model.net, ptrs, c, batch_size));
+  for (size_t i = 0; i < out.size(); ++i) out[i].warnings = clouds[i].warnings;
+  return out;
 }
 
 CloudSegmentation segment_file(PointModel& model, const std::string& path) {
@@ -59,6 +61,7 @@ CloudSegmentation segment_file(PointModel& model, const std::string& path) {
   const Tensor probs = predict(*model.net, {&ex}, c, 1);
   CloudSegmentation s;
   s.path = path;
+  s.warnings = ex.warnings;
   s.probabilities = probs.to_vector<float>();
   s.labels = argmax_rows(probs);
   s.points.assign(ex.original_xyz.begin(), ex.original_xyz.end());

@@ -41,6 +41,7 @@ struct PointExample {
   std::vector<float> normals;         // N x 3 (surface or file normals), empty when the file has none
   std::vector<int32_t> point_labels;  // segmentation: N
   std::vector<float> original_xyz;    // N x 3 before normalisation (only with CloudOptions::keep_original)
+  std::vector<std::string> warnings;  // what reading the file repaired (polygons split into triangles)
 };
 
 // What load_cloud needs to know.

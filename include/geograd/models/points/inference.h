@@ -30,6 +30,7 @@ struct CloudSegmentation {
   std::vector<double> vertices;  // V x 3
   std::vector<int32_t> faces;    // F x 3
   std::vector<int32_t> face_labels;
+  std::vector<std::string> warnings;  // what reading the input repaired (PointExample::warnings)
   bool is_mesh() const { return !faces.empty(); }
 };
 CloudSegmentation segment_file(PointModel& model, const std::string& path);
