@@ -33,7 +33,9 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # states it, the same as its geograd twin's; DECAY: MeshCNN's --decay-epochs, the
 # default when absent or "-"; FLAGs: more `geograd train` options). The -e60 pairs
 # are DGCNN's recipe on a 60-epoch cosine schedule, both sides: the reference's 250
-# epochs take ~12 h of one core. The MeshCNN segmentation jobs train 100 + 100
+# epochs take ~12 h of one core; the -e100 PointNet++ pair, the first 100 of
+# the 200 epochs on both sides (its step decay does not depend on the length: the
+# reference's 200 take ~4 h of one core). The MeshCNN segmentation jobs train 100 + 100
 # epochs, a third of the reference's (and the presets') 100 + 500, except
 # meshcnn-human-seg-e600-bf16: the full schedule in bf16 (~5 h of one core instead
 # of ~10; its first 100 epochs, at the constant lr, follow the same schedule as
@@ -56,18 +58,20 @@ job_spec() {
     dgcnn-cls-shrec16)      echo "geograd dgcnn-cls shrec_16 0" ;;
     dgcnn-cls-shrec16-e60)  echo "geograd dgcnn-cls shrec_16 0 fp32 60" ;;
     pointnet2-cls-shrec16)  echo "geograd pointnet2-ssg-cls shrec_16 0" ;;
+    pointnet2-cls-shrec16-e100) echo "geograd pointnet2-ssg-cls shrec_16 0 fp32 100" ;;
     pointnet2-seg-human)    echo "geograd pointnet2-seg human_seg 0" ;;
     dgcnn-seg-human)        echo "geograd dgcnn-seg human_seg 0" ;;
     ref-pointnet-cls-shrec16)  echo "ref pointnet_ft shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16)     echo "ref dgcnn shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16-e60) echo "ref dgcnn shrec_16-cls-1024 0 60" ;;
     ref-pointnet2-cls-shrec16) echo "ref pointnet2_ssg shrec_16-cls-1024 0 200" ;;
+    ref-pointnet2-cls-shrec16-e100) echo "ref pointnet2_ssg shrec_16-cls-1024 0 100" ;;
     *) return 1 ;;
   esac
 }
 jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-coseg-aliens
-pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 pointnet2-cls-shrec16 pointnet2-seg-human dgcnn-seg-human
-ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-pointnet2-cls-shrec16"
+pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human
+ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
 
 stop_args=()
 [ -n "${STOP_AFTER:-}" ] && stop_args=(--stop-after "$STOP_AFTER")
