@@ -42,7 +42,8 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # meshcnn-human-seg's in fp32, which shows what bf16 changes). meshcnn-coseg-chairs-exact:
 # chairs with exact features and vertex slides (in parity mode the reference's
 # epsilon keeps every vertex of the unit-sized chairs from sliding);
-# meshcnn-human-seg-exact-bf16: the same for the unit-sized humans, in bf16;
+# meshcnn-human-seg-exact-bf16: the same for the unit-sized humans, in bf16
+# (-noslide: exact features alone, to tell what the features and the slides each do);
 # meshcnn-coseg-vases-exact: vases with exact features and slides (the reference
 # gives vases no augmentation); meshcnn-coseg-aliens-exact: exact features only
 # (the aliens preset slides already).
@@ -57,6 +58,7 @@ job_spec() {
     meshcnn-coseg-chairs)   echo "geograd coseg_chairs coseg_chairs 0 fp32 200" ;;
     meshcnn-coseg-chairs-exact) echo "geograd coseg_chairs coseg_chairs 0 fp32 200 - --features exact --slide-verts 0.2" ;;
     meshcnn-human-seg-exact-bf16) echo "geograd human_seg human_seg 0 bf16 200 - --features exact --slide-verts 0.2" ;;
+    meshcnn-human-seg-exact-noslide-bf16) echo "geograd human_seg human_seg 0 bf16 200 - --features exact --slide-verts 0" ;;
     meshcnn-coseg-aliens)   echo "geograd coseg_aliens coseg_aliens 0 fp32 200" ;;
     meshcnn-coseg-aliens-exact) echo "geograd coseg_aliens coseg_aliens 0 fp32 200 - --features exact" ;;
     pointnet-cls-shrec16)   echo "geograd pointnet-cls shrec_16 0" ;;
@@ -74,7 +76,7 @@ job_spec() {
     *) return 1 ;;
   esac
 }
-jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-coseg-vases-exact meshcnn-coseg-aliens meshcnn-coseg-aliens-exact
+jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-human-seg-exact-noslide-bf16 meshcnn-coseg-vases-exact meshcnn-coseg-aliens meshcnn-coseg-aliens-exact
 pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human
 ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
 
