@@ -12,6 +12,7 @@
 #include "geograd/models/meshcnn/model_file.h"
 #include "geograd/models/meshcnn/train.h"
 #include "geograd/ops/ops.h"
+#include "mesh/mesh_fixtures.h"
 
 using namespace geograd;
 using namespace geograd::models::meshcnn;
@@ -46,6 +47,25 @@ TEST(MeshCnnConfig, PresetsRoundTripThroughJson) {
   EXPECT_THROW(find_preset("nope"), Error);
   EXPECT_THROW(net_config_from_json("{\"task\": \"classification\"}"), Error);
   EXPECT_THROW(net_config_from_json("not json"), Error);
+}
+
+TEST(MeshCnnConfig, TheUNetRecordsInstanceNorm) {
+  NetConfig unet = find_preset("human_seg").net;
+  unet.nclasses = 8;
+  const std::string json = to_json(unet);
+  EXPECT_TRUE(json.find("\"norm\":\"instance\"") != std::string::npos) << json;
+  // Checkpoints from before recorded the classifier's default, which a U-Net never used.
+  std::string legacy = json;
+  legacy.replace(legacy.find("instance"), 8, "group");
+  EXPECT_EQ(net_config_from_json(legacy).norm, NormKind::Instance);
+  std::string batch = json;
+  batch.replace(batch.find("instance"), 8, "batch");
+  geograd::testing::expect_error<Error>([&] { net_config_from_json(batch); }, {"a U-Net's norm is instance, not 'batch'"});
+  NetConfig cls = find_preset("shrec_16").net;
+  cls.nclasses = 30;
+  std::string inst = to_json(cls);
+  inst.replace(inst.find("\"group\""), 7, "\"instance\"");
+  geograd::testing::expect_error<Error>([&] { net_config_from_json(inst); }, {"a classifier's norm is group, batch or none"});
 }
 
 // The presets are the reference's scripts/*/train.sh (../shared/research/meshcnn.md,
@@ -203,6 +223,37 @@ TEST(MeshCnnTraining, LearnsTheShippedSubset) {
   MeshModel best = load_model(req.out_path);
   const MeshSplit test(mesh::list_classification(kShrec, "test"), best.net->config(), best.stats);
   EXPECT_DOUBLE_EQ(evaluate(*best.net, test, 16).accuracy, s.best_accuracy);
+}
+
+TEST(MeshCnnTraining, SegmentationLearnsTheShippedSubset) {
+  // A small U-Net on the 12 + 4 shipped human meshes, with widths no group norm
+  // could take (the U-Net's norm is instance norm): the loss falls, the checkpoint
+  // records what it is, and evaluating the best checkpoint reproduces its accuracy.
+  std::filesystem::create_directories(kOut);
+  TrainRequest req;
+  req.preset = "human_seg";
+  req.data_dir = kHuman;
+  req.out_path = kOut + "/unet.safetensors";
+  req.epochs = 10;
+  req.batch_size = 4;
+  req.lr = 3e-3;
+  req.ncf = {8, 12, 20};
+  req.pool_res = {1800, 1350};
+  req.resblocks = 1;
+  req.num_aug = 2;
+  req.seed = 3;
+  req.quiet = true;
+  const train::TrainSummary s = train_meshcnn(req);
+  ASSERT_EQ(s.epochs.size(), 10u);
+  EXPECT_LT(s.last().loss, 0.85 * s.epochs.front().loss);
+  EXPECT_GT(s.best_accuracy, 0.35);  // soft edge accuracy; 8 parts (0.24 after the first epoch)
+  MeshModel best = load_model(req.out_path);
+  EXPECT_EQ(best.net->config().norm, NormKind::Instance);
+  EXPECT_EQ(best.net->config().ncf, (std::vector<int64_t>{8, 12, 20}));
+  const MeshSplit test(list_split(best.net->config(), kHuman, "test", kOut), best.net->config(), best.stats);
+  const EvalResult r = evaluate(*best.net, test, 12);
+  EXPECT_TRUE(r.has_soft);
+  EXPECT_DOUBLE_EQ(r.accuracy, s.best_accuracy);
 }
 
 TEST(MeshCnnTraining, DecayEpochsSplitTheSchedule) {

@@ -42,6 +42,7 @@ Preset segmentation(std::string name, std::string dataset, int64_t ninput, std::
   p.net.ncf = {32, 64, 128, 256};
   p.net.pool_res = std::move(pool_res);
   p.net.resblocks = 3;
+  p.net.norm = NormKind::Instance;
   p.recipe.batch_size = 12;
   p.recipe.lr = 1e-3;
   p.recipe.niter = 100;
@@ -74,7 +75,15 @@ const Preset& find_preset(const std::string& name) {
 
 namespace {
 const char* task_name(TaskKind t) { return t == TaskKind::Classification ? "classification" : "segmentation"; }
-const char* norm_name(NormKind n) { return n == NormKind::Group ? "group" : n == NormKind::Batch ? "batch" : "none"; }
+const char* norm_name(NormKind n) {
+  switch (n) {
+    case NormKind::Group: return "group";
+    case NormKind::Batch: return "batch";
+    case NormKind::Instance: return "instance";
+    case NormKind::None: break;
+  }
+  return "none";
+}
 const char* pool_mode_name(mesh::PoolMode m) { return m == mesh::PoolMode::parity ? "parity" : "exact"; }
 }  // namespace
 
@@ -114,8 +123,18 @@ NetConfig net_config_from_json(const std::string& text) {
     c.pool_res = field("pool_res").get<std::vector<int64_t>>();
     c.resblocks = field("resblocks").get<int>();
     const std::string norm = field("norm").get<std::string>();
-    GEOGRAD_CHECK(norm == "group" || norm == "batch" || norm == "none", "MeshCNN config: unknown norm '", norm, "'");
-    c.norm = norm == "group" ? NormKind::Group : norm == "batch" ? NormKind::Batch : NormKind::None;
+    GEOGRAD_CHECK(norm == "group" || norm == "batch" || norm == "none" || norm == "instance",
+                  "MeshCNN config: unknown norm '", norm, "'");
+    c.norm = norm == "group"      ? NormKind::Group
+             : norm == "batch"    ? NormKind::Batch
+             : norm == "instance" ? NormKind::Instance
+                                  : NormKind::None;
+    // U-Net checkpoints written before "instance" was recorded carry the
+    // classifier's default "group", which they never used.
+    if (c.task == TaskKind::Segmentation && c.norm == NormKind::Group) c.norm = NormKind::Instance;
+    GEOGRAD_CHECK((c.task == TaskKind::Segmentation) == (c.norm == NormKind::Instance), "MeshCNN config: ",
+                  c.task == TaskKind::Segmentation ? "a U-Net's norm is instance" : "a classifier's norm is group, batch or none",
+                  ", not '", norm, "'");
     c.num_groups = field("num_groups").get<int>();
     c.fc_n = field("fc_n").get<int64_t>();
     c.nclasses = field("nclasses").get<int64_t>();

@@ -13,9 +13,9 @@
 namespace geograd::models::meshcnn {
 
 enum class TaskKind { Classification, Segmentation };
-// The classifier's norm after each residual block (the U-Net always uses
-// instance norm, as the reference hard-codes it).
-enum class NormKind { Group, Batch, None };
+// The norm after each block: the classifier's is a choice (group, batch or
+// none); the U-Net's is always instance norm, as the reference hard-codes it.
+enum class NormKind { Group, Batch, None, Instance };
 
 struct NetConfig {
   TaskKind task = TaskKind::Classification;
