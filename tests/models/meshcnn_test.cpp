@@ -227,8 +227,9 @@ TEST(MeshCnnTraining, LearnsTheShippedSubset) {
 
 TEST(MeshCnnTraining, SegmentationLearnsTheShippedSubset) {
   // A small U-Net on the 12 + 4 shipped human meshes, with widths no group norm
-  // could take (the U-Net's norm is instance norm): the loss falls, the checkpoint
-  // records what it is, and evaluating the best checkpoint reproduces its accuracy.
+  // could take (the U-Net's norm is instance norm) and exact features: the loss
+  // falls, the checkpoint records what it is (the feature mode with statistics in
+  // that mode), and evaluating the best checkpoint reproduces its accuracy.
   std::filesystem::create_directories(kOut);
   TrainRequest req;
   req.preset = "human_seg";
@@ -242,6 +243,7 @@ TEST(MeshCnnTraining, SegmentationLearnsTheShippedSubset) {
   req.resblocks = 1;
   req.num_aug = 2;
   req.seed = 3;
+  req.feature_mode = mesh::FeatureMode::Exact;
   req.quiet = true;
   const train::TrainSummary s = train_meshcnn(req);
   ASSERT_EQ(s.epochs.size(), 10u);
@@ -250,6 +252,10 @@ TEST(MeshCnnTraining, SegmentationLearnsTheShippedSubset) {
   MeshModel best = load_model(req.out_path);
   EXPECT_EQ(best.net->config().norm, NormKind::Instance);
   EXPECT_EQ(best.net->config().ncf, (std::vector<int64_t>{8, 12, 20}));
+  EXPECT_EQ(best.net->config().feature_mode, mesh::FeatureMode::Exact);
+  const mesh::MeshDataset train_list = mesh::list_segmentation(kHuman, "train");
+  const mesh::FeatureStats parity = mesh::compute_feature_stats(first_meshes(train_list, 12), 2280);
+  EXPECT_GT(std::abs(best.stats.mean[0] - parity.mean[0]), 0.05);  // the dihedral angle, flattened by parity's epsilon
   const MeshSplit test(list_split(best.net->config(), kHuman, "test", kOut), best.net->config(), best.stats);
   const EvalResult r = evaluate(*best.net, test, 12);
   EXPECT_TRUE(r.has_soft);
