@@ -350,3 +350,19 @@ TEST(MeshCnnData, VariantsBuiltUpFrontAreTheOnesBuiltOnFirstUse) {
   EXPECT_EQ(upfront.variants_built(), built) << "a training epoch built a variant the up-front build missed";
   EXPECT_EQ(lazy.variants_built(), built);
 }
+
+TEST(MeshCnnData, FreshAugmentationDrawsAnewEachEpochAndRepeatsPerEpoch) {
+  const mesh::MeshDataset listing = mesh::list_classification(kShrec, "train");
+  const NetConfig net = small_classifier(6);
+  const mesh::FeatureStats stats = mesh::compute_feature_stats(first_meshes(listing, 2), net.ninput_edges);
+  mesh::MeshDataset few = listing;
+  few.samples.resize(2);
+  const TrainRecipe recipe = find_preset("shrec_16").recipe;  // flips and slides
+  MeshSplit split(few, net, stats), again(few, net, stats);
+  const std::vector<float> one = split.training_variant(0, 1, recipe, 7, true).features;
+  const std::vector<float> two = split.training_variant(0, 2, recipe, 7, true).features;
+  EXPECT_NE(one, split[0].clean.features);
+  EXPECT_NE(one, two);
+  EXPECT_EQ(again.training_variant(0, 1, recipe, 7, true).features, one) << "a resumed run draws the same";
+  EXPECT_EQ(split.variants_built(), 0) << "fresh draws are not cached";
+}
