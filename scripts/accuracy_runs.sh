@@ -33,7 +33,8 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # states it, the same as its geograd twin's; DECAY: MeshCNN's --decay-epochs, the
 # default when absent or "-"; FLAGs: more `geograd train` options). The -e60 pairs
 # are DGCNN's recipe on a 60-epoch cosine schedule, both sides: the reference's 250
-# epochs take ~12 h of one core; the -e100 PointNet++ pair, the first 100 of
+# epochs take ~12 h of one core (-s1, -s2: our side with seeds 1 and 2, which also
+# sample other points, to show how much one run varies); the -e100 PointNet++ pair, the first 100 of
 # the 200 epochs on both sides (its step decay does not depend on the length: the
 # reference's 200 take ~4 h of one core). The MeshCNN segmentation jobs train 100 + 100
 # epochs, a third of the reference's (and the presets') 100 + 500, except
@@ -64,6 +65,8 @@ job_spec() {
     pointnet-cls-shrec16)   echo "geograd pointnet-cls shrec_16 0" ;;
     dgcnn-cls-shrec16)      echo "geograd dgcnn-cls shrec_16 0" ;;
     dgcnn-cls-shrec16-e60)  echo "geograd dgcnn-cls shrec_16 0 fp32 60" ;;
+    dgcnn-cls-shrec16-e60-s1) echo "geograd dgcnn-cls shrec_16 1 fp32 60" ;;
+    dgcnn-cls-shrec16-e60-s2) echo "geograd dgcnn-cls shrec_16 2 fp32 60" ;;
     pointnet2-cls-shrec16)  echo "geograd pointnet2-ssg-cls shrec_16 0" ;;
     pointnet2-cls-shrec16-e100) echo "geograd pointnet2-ssg-cls shrec_16 0 fp32 100" ;;
     pointnet2-seg-human)    echo "geograd pointnet2-seg human_seg 0" ;;
@@ -77,7 +80,7 @@ job_spec() {
   esac
 }
 jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-human-seg-exact-noslide-bf16 meshcnn-coseg-vases-exact meshcnn-coseg-aliens meshcnn-coseg-aliens-exact
-pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human
+pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human
 ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
 
 stop_args=()
