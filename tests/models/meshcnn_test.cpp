@@ -36,6 +36,19 @@ std::vector<std::string> first_meshes(const mesh::MeshDataset& d, size_t n) {
   for (size_t i = 0; i < n && i < d.samples.size(); ++i) p.push_back(d.samples[i].mesh_path);
   return p;
 }
+
+// The first n shipped SHREC training meshes, the small classifier and their statistics.
+struct FewMeshes {
+  mesh::MeshDataset listing;
+  NetConfig net;
+  mesh::FeatureStats stats;
+};
+FewMeshes few_shrec_meshes(size_t n) {
+  FewMeshes f{mesh::list_classification(kShrec, "train"), small_classifier(6), {}};
+  f.listing.samples.resize(n);
+  f.stats = mesh::compute_feature_stats(first_meshes(f.listing, n), f.net.ninput_edges);
+  return f;
+}
 }  // namespace
 
 TEST(MeshCnnConfig, PresetsRoundTripThroughJson) {
@@ -313,11 +326,7 @@ TEST(MeshCnnTraining, ResumeContinuesBitForBit) {
 // A mesh repaired while preparing (a third face on an edge dropped, as the
 // reference drops it) is counted and quoted in the split's one-line summary.
 TEST(MeshCnnData, RepairSummaryCountsAndQuotesTheRepairedMeshes) {
-  const mesh::MeshDataset listing = mesh::list_classification(kShrec, "train");
-  const NetConfig net = small_classifier(6);
-  mesh::MeshDataset few = listing;
-  few.samples.resize(4);
-  const mesh::FeatureStats stats = mesh::compute_feature_stats(first_meshes(few, 4), net.ninput_edges);
+  auto [few, net, stats] = few_shrec_meshes(4);
   EXPECT_EQ(MeshSplit(few, net, stats).repair_summary(), "");
   few.samples[2].mesh_path = std::string(GEOGRAD_TEST_DATA) + "/mesh/nonmanifold_edge.obj";
   const std::string summary = MeshSplit(few, net, stats).repair_summary();
@@ -326,11 +335,7 @@ TEST(MeshCnnData, RepairSummaryCountsAndQuotesTheRepairedMeshes) {
 }
 
 TEST(MeshCnnData, VariantsBuiltUpFrontAreTheOnesBuiltOnFirstUse) {
-  const mesh::MeshDataset listing = mesh::list_classification(kShrec, "train");
-  const NetConfig net = small_classifier(6);
-  const mesh::FeatureStats stats = mesh::compute_feature_stats(first_meshes(listing, 4), net.ninput_edges);
-  mesh::MeshDataset few = listing;
-  few.samples.resize(4);
+  const auto [few, net, stats] = few_shrec_meshes(4);
   TrainRecipe recipe = find_preset("shrec_16").recipe;  // 20 variants: 12 epochs cannot draw them all
   MeshSplit lazy(few, net, stats), upfront(few, net, stats);
   upfront.build_variants(recipe, 7, 1, 12);
@@ -352,11 +357,7 @@ TEST(MeshCnnData, VariantsBuiltUpFrontAreTheOnesBuiltOnFirstUse) {
 }
 
 TEST(MeshCnnData, FreshAugmentationDrawsAnewEachEpochAndRepeatsPerEpoch) {
-  const mesh::MeshDataset listing = mesh::list_classification(kShrec, "train");
-  const NetConfig net = small_classifier(6);
-  const mesh::FeatureStats stats = mesh::compute_feature_stats(first_meshes(listing, 2), net.ninput_edges);
-  mesh::MeshDataset few = listing;
-  few.samples.resize(2);
+  const auto [few, net, stats] = few_shrec_meshes(2);
   const TrainRecipe recipe = find_preset("shrec_16").recipe;  // flips and slides
   MeshSplit split(few, net, stats), again(few, net, stats);
   const std::vector<float> one = split.training_variant(0, 1, recipe, 7, true).features;
