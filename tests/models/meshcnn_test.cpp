@@ -74,6 +74,9 @@ TEST(MeshCnnConfig, TheUNetRecordsInstanceNorm) {
   std::string batch = json;
   batch.replace(batch.find("instance"), 8, "batch");
   geograd::testing::expect_error<Error>([&] { net_config_from_json(batch); }, {"a U-Net's norm is instance, not 'batch'"});
+  std::string weird = json;
+  weird.replace(weird.find("instance"), 8, "weird");
+  geograd::testing::expect_error<Error>([&] { net_config_from_json(weird); }, {"unknown norm 'weird'"});
   NetConfig cls = find_preset("shrec_16").net;
   cls.nclasses = 30;
   std::string inst = to_json(cls);

@@ -123,12 +123,10 @@ NetConfig net_config_from_json(const std::string& text) {
     c.pool_res = field("pool_res").get<std::vector<int64_t>>();
     c.resblocks = field("resblocks").get<int>();
     const std::string norm = field("norm").get<std::string>();
-    GEOGRAD_CHECK(norm == "group" || norm == "batch" || norm == "none" || norm == "instance",
-                  "MeshCNN config: unknown norm '", norm, "'");
-    c.norm = norm == "group"      ? NormKind::Group
-             : norm == "batch"    ? NormKind::Batch
-             : norm == "instance" ? NormKind::Instance
-                                  : NormKind::None;
+    bool known = false;
+    for (NormKind k : {NormKind::Group, NormKind::Batch, NormKind::None, NormKind::Instance})
+      if (norm == norm_name(k)) c.norm = k, known = true;
+    GEOGRAD_CHECK(known, "MeshCNN config: unknown norm '", norm, "'");
     // U-Net checkpoints written before "instance" was recorded carry the
     // classifier's default "group", which they never used.
     if (c.task == TaskKind::Segmentation && c.norm == NormKind::Group) c.norm = NormKind::Instance;
