@@ -34,7 +34,8 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # default when absent or "-"; FLAGs: more `geograd train` options). The -e60 pairs
 # are DGCNN's recipe on a 60-epoch cosine schedule, both sides: the reference's 250
 # epochs take ~12 h of one core (-s1, -s2: our side with seeds 1 and 2, which also
-# sample other points, to show how much one run varies); the -e100 PointNet++ pair, the first 100 of
+# sample other points, to show how much one run varies; ref-...-e60-s1: the
+# reference with seed 1 on the seed-0 points, its own run-to-run spread); the -e100 PointNet++ pair, the first 100 of
 # the 200 epochs on both sides (its step decay does not depend on the length: the
 # reference's 200 take ~4 h of one core). The MeshCNN segmentation jobs train 100 + 100
 # epochs, a third of the reference's (and the presets') 100 + 500, except
@@ -47,7 +48,10 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # (-noslide: exact features alone, to tell what the features and the slides each do);
 # meshcnn-coseg-vases-exact: vases with exact features and slides (the reference
 # gives vases no augmentation); meshcnn-coseg-aliens-exact: exact features only
-# (the aliens preset slides already).
+# (the aliens preset slides already). The -e100 point segmentations on human_seg:
+# PointNet++'s first 100 of its 251 step-decay epochs (lr 3e-5 by then, at its
+# 1e-5 floor from epoch 140) and DGCNN's cosine over 100 epochs instead of 250
+# (~1.4 h and ~2 h of one core instead of 3.4 and 4.6).
 job_spec() {
   case "$1" in
     meshcnn-shrec16)        echo "geograd shrec_16 shrec_16 1" ;;
@@ -71,17 +75,20 @@ job_spec() {
     pointnet2-cls-shrec16-e100) echo "geograd pointnet2-ssg-cls shrec_16 0 fp32 100" ;;
     pointnet2-seg-human)    echo "geograd pointnet2-seg human_seg 0" ;;
     dgcnn-seg-human)        echo "geograd dgcnn-seg human_seg 0" ;;
+    pointnet2-seg-human-e100) echo "geograd pointnet2-seg human_seg 0 fp32 100" ;;
+    dgcnn-seg-human-e100)   echo "geograd dgcnn-seg human_seg 0 fp32 100" ;;
     ref-pointnet-cls-shrec16)  echo "ref pointnet_ft shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16)     echo "ref dgcnn shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16-e60) echo "ref dgcnn shrec_16-cls-1024 0 60" ;;
+    ref-dgcnn-cls-shrec16-e60-s1) echo "ref dgcnn shrec_16-cls-1024 1 60" ;;
     ref-pointnet2-cls-shrec16) echo "ref pointnet2_ssg shrec_16-cls-1024 0 200" ;;
     ref-pointnet2-cls-shrec16-e100) echo "ref pointnet2_ssg shrec_16-cls-1024 0 100" ;;
     *) return 1 ;;
   esac
 }
 jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-human-seg-exact-noslide-bf16 meshcnn-coseg-vases-exact meshcnn-coseg-aliens meshcnn-coseg-aliens-exact
-pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human
-ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
+pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human pointnet2-seg-human-e100 dgcnn-seg-human-e100
+ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-dgcnn-cls-shrec16-e60-s1 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
 
 stop_args=()
 [ -n "${STOP_AFTER:-}" ] && stop_args=(--stop-after "$STOP_AFTER")
