@@ -60,16 +60,50 @@ TEST(PointData, FlatClassFoldersSplitEveryFifthFileToTest) {
   EXPECT_EQ(train.samples.size(), 12u);
 }
 
-TEST(PointData, ModelNetSubsetListsWithoutSplitFolders) {
+TEST(PointData, ModelNetSplitListsDefineClassesLabelsAndFiles) {
+  // ModelNet's layout: shape_names in label order (not sorted), one shape per
+  // line of train / test (CRLF endings too); files outside the lists are left out.
+  ScratchDir dir;
+  for (const char* c : {"night_stand", "bed", "sofa"}) std::filesystem::create_directories(dir.path() / c);
+  for (const char* f : {"night_stand/night_stand_0001", "night_stand/night_stand_0002", "bed/bed_0003", "bed/bed_0004",
+                        "bed/bed_0005"})
+    write_text((dir.path() / (std::string(f) + ".txt")).string(), "0,0,0\n");
+  write_text((dir.path() / "modelnet10_shape_names.txt").string(), "night_stand\r\nbed\r\nsofa\r\n");
+  write_text((dir.path() / "modelnet10_train.txt").string(), "night_stand_0002\nbed_0003\nnight_stand_0001\n\n");
+  write_text((dir.path() / "modelnet10_test.txt").string(), "bed_0005\n");
+  const mesh::MeshDataset train = list_point_split(dir.path().string(), "train", "cls");
+  const mesh::MeshDataset test = list_point_split(dir.path().string(), "test", "cls");
+  EXPECT_EQ(train.classes, (std::vector<std::string>{"night_stand", "bed", "sofa"}));
+  EXPECT_EQ(test.classes, train.classes);
+  ASSERT_EQ(train.samples.size(), 3u);
+  EXPECT_EQ(train.samples[0].name, "night_stand_0002");
+  EXPECT_EQ(train.samples[0].label, 0);
+  EXPECT_EQ(train.samples[1].label, 1);
+  EXPECT_EQ(train.samples[2].mesh_path, (dir.path() / "night_stand" / "night_stand_0001.txt").string());
+  ASSERT_EQ(test.samples.size(), 1u);  // bed_0004 is in neither list
+  EXPECT_EQ(test.samples[0].name, "bed_0005");
+  EXPECT_EQ(test.samples[0].label, 1);
+
+  write_text((dir.path() / "modelnet10_test.txt").string(), "bed_0005\nbed_0009\n");
+  expect_io_error([&] { list_point_split(dir.path().string(), "test", "cls"); },
+                  {"modelnet10_test.txt line 2", "bed_0009.txt is missing"});
+  write_text((dir.path() / "modelnet10_test.txt").string(), "chair_0001\n");
+  expect_io_error([&] { list_point_split(dir.path().string(), "test", "cls"); },
+                  {"modelnet10_test.txt line 1", "'chair_0001' is not <class>_<id>"});
+}
+
+TEST(PointData, ModelNetSubsetFollowsItsListsAndNamesTheMissingTestShape) {
   const std::string root = std::string(GEOGRAD_SHARED_DATA) + "/modelnet40_normal_resampled_subset";
   if (!std::filesystem::is_directory(root)) GTEST_SKIP() << root << " is not staged";
   const mesh::MeshDataset train = list_point_split(root, "train", "cls");
-  const mesh::MeshDataset test = list_point_split(root, "test", "cls");
-  EXPECT_EQ(train.classes.size(), 39u);
-  EXPECT_EQ(train.samples.size() + test.samples.size(), 156u);
-  const PointExample ex = load_cloud(test.samples.front().mesh_path, options(1024));
+  EXPECT_EQ(train.classes.size(), 40u);  // "door" has no folder, yet keeps its label
+  EXPECT_EQ(train.classes[13], "door");
+  EXPECT_EQ(train.samples.size(), 113u);
+  const PointExample ex = load_cloud(train.samples.front().mesh_path, options(1024));
   EXPECT_EQ(ex.xyz.size(), 3u * 1024);
   EXPECT_EQ(ex.normals.size(), 3u * 1024);  // the x,y,z,nx,ny,nz rows carry normals
+  // The subset's cut-down test list names one shape it does not hold.
+  expect_io_error([&] { list_point_split(root, "test", "cls"); }, {"modelnet40_test.txt line 1", "airplane_0627"});
 }
 
 TEST(PointData, MeshSamplingIsDeterministicPerFileAndNormalised) {

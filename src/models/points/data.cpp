@@ -114,52 +114,6 @@ PointExample load_labelled_mesh(const std::string& mesh_path, const std::string&
   return ex;
 }
 
-namespace {
-
-std::vector<fs::path> sorted(const fs::path& dir, bool directories) {
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (directories ? e.is_directory() : (e.is_regular_file() && io::is_point_cloud_file(e.path().string()))) out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-}  // namespace
-
-mesh::MeshDataset list_point_split(const std::string& root, const std::string& split, const std::string& task) {
-  GEOGRAD_CHECK(split == "train" || split == "test", "the split must be 'train' or 'test', got '", split, "'");
-  GEOGRAD_CHECK_AS(IoError, fs::is_directory(root), root, ": no such directory");
-  if (task == "seg") return mesh::list_segmentation(root, split);
-  GEOGRAD_CHECK(task == "cls", "unknown task '", task, "' (cls or seg)");
-  const std::vector<fs::path> class_dirs = sorted(root, true);
-  GEOGRAD_CHECK_AS(IoError, !class_dirs.empty(), root, ": no class folders (expected <root>/<class>/[", split,
-                   "/]<files>)");
-  bool has_splits = false;
-  for (const fs::path& c : class_dirs) has_splits |= fs::is_directory(c / "train") || fs::is_directory(c / "test");
-  mesh::MeshDataset d;
-  d.root = root;
-  d.split = split;
-  for (const fs::path& c : class_dirs) {
-    d.classes.push_back(c.filename().string());
-    std::vector<fs::path> files;
-    if (has_splits) {
-      if (fs::is_directory(c / split)) files = sorted(c / split, false);
-    } else {
-      const std::vector<fs::path> all = sorted(c, false);
-      for (size_t i = 0; i < all.size(); ++i)
-        if ((i % 5 == 4) == (split == "test")) files.push_back(all[i]);
-    }
-    for (const fs::path& f : files) {
-      mesh::MeshSample s;
-      s.mesh_path = f.string();
-      s.name = f.stem().string();
-      s.label = static_cast<int32_t>(d.classes.size() - 1);
-      d.samples.push_back(std::move(s));
-    }
-  }
-  return d;
-}
-
 std::vector<PointExample> load_split(const mesh::MeshDataset& listing, const std::string& task,
                                      const CloudOptions& options) {
   const int64_t n = static_cast<int64_t>(listing.samples.size());

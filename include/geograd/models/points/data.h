@@ -9,10 +9,15 @@
 //   point clouds (.ply without faces, .xyz, .txt, .pts): the first num_points
 //       points, as DGCNN and PointNet++ read theirs; fewer is an error.
 // Layouts (classes and files sorted by name, like mesh/dataset.h):
-//   classification  <root>/<class>/{train,test}/<file> (MeshCNN's layout), or
-//                   <root>/<class>/<file> without split folders (e.g. the
-//                   ModelNet40 subset): then, per class in sorted order, every
-//                   fifth file (positions 4, 9, ...) is test, the rest train.
+//   classification  ModelNet's lists when the root has them:
+//                   <prefix>_shape_names.txt (the classes in label order) and
+//                   <prefix>_{train,test}.txt (one <class>_<id> per line, the file
+//                   <root>/<class>/<class>_<id>.txt), as PointNet++ and DGCNN read
+//                   modelnet40_normal_resampled; a listed file that is missing is an
+//                   error. Else <root>/<class>/{train,test}/<file> (MeshCNN's layout),
+//                   or <root>/<class>/<file> without split folders: then, per class in
+//                   sorted order, every fifth file (positions 4, 9, ...) is test, the
+//                   rest train.
 //   segmentation    MeshCNN's: <root>/{train,test}/*.obj + <root>/seg/<name>.eseg.
 //                   Protocol for carrying edge labels to points: a face's label is
 //                   the majority of its three edges' .eseg labels (all three
