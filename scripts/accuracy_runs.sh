@@ -48,10 +48,9 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # (-noslide: exact features alone, to tell what the features and the slides each do);
 # meshcnn-coseg-vases-exact: vases with exact features and slides (the reference
 # gives vases no augmentation); meshcnn-coseg-aliens-exact: exact features only
-# (the aliens preset slides already). The -e100 point segmentations on human_seg:
-# PointNet++'s first 100 of its 251 step-decay epochs (lr 3e-5 by then, at its
-# 1e-5 floor from epoch 140) and DGCNN's cosine over 100 epochs instead of 250
-# (~1.4 h and ~2 h of one core instead of 3.4 and 4.6).
+# (the aliens preset slides already). pointnet2-seg-human-e100: PointNet++'s first
+# 100 of its 251 step-decay epochs on human_seg (lr 3e-5 by then, at its 1e-5 floor
+# from epoch 140; ~1.4 h of one core instead of 3.4).
 job_spec() {
   case "$1" in
     meshcnn-shrec16)        echo "geograd shrec_16 shrec_16 1" ;;
@@ -76,7 +75,6 @@ job_spec() {
     pointnet2-seg-human)    echo "geograd pointnet2-seg human_seg 0" ;;
     dgcnn-seg-human)        echo "geograd dgcnn-seg human_seg 0" ;;
     pointnet2-seg-human-e100) echo "geograd pointnet2-seg human_seg 0 fp32 100" ;;
-    dgcnn-seg-human-e100)   echo "geograd dgcnn-seg human_seg 0 fp32 100" ;;
     ref-pointnet-cls-shrec16)  echo "ref pointnet_ft shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16)     echo "ref dgcnn shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16-e60) echo "ref dgcnn shrec_16-cls-1024 0 60" ;;
@@ -87,7 +85,7 @@ job_spec() {
   esac
 }
 jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-human-seg-exact-noslide-bf16 meshcnn-coseg-vases-exact meshcnn-coseg-aliens meshcnn-coseg-aliens-exact
-pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human pointnet2-seg-human-e100 dgcnn-seg-human-e100
+pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human pointnet2-seg-human-e100
 ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-dgcnn-cls-shrec16-e60-s1 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
 
 stop_args=()

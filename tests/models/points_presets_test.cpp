@@ -44,7 +44,23 @@ TEST(PointPresets, AllSevenExistWithTheReferenceRecipes) {
   EXPECT_EQ(q.recipe.augment.scale_lo, 0.8);
   EXPECT_EQ(q.recipe.augment.scale_hi, 1.25);
   EXPECT_FALSE(q.recipe.augment.scale_per_axis);
-  EXPECT_EQ(find_point_preset("pointnet2-seg").config.task, "seg");
+  const PointPreset& s2 = find_point_preset("pointnet2-seg");
+  EXPECT_EQ(s2.config.task, "seg");
+  EXPECT_EQ(s2.recipe.epochs, 251);
+  EXPECT_EQ(s2.recipe.bn_momentum_gamma, 0.5);
+  EXPECT_TRUE(s2.recipe.xavier_set_abstractions);
+  EXPECT_FALSE(q.recipe.xavier_set_abstractions);
+  EXPECT_EQ(q.recipe.bn_momentum_gamma, 1);
+  // DGCNN's segmenter trains as antao97's main_semseg_s3dis.py: 100 epochs, shuffled points only.
+  const PointPreset& ds = find_point_preset("dgcnn-seg");
+  EXPECT_EQ(ds.recipe.epochs, 100);
+  EXPECT_EQ(ds.recipe.lr, 0.1);
+  EXPECT_EQ(ds.recipe.schedule, "cosine");
+  EXPECT_EQ(ds.recipe.label_smoothing, 0);
+  EXPECT_TRUE(ds.recipe.augment.shuffle);
+  EXPECT_EQ(ds.recipe.augment.scale_lo, 1);
+  EXPECT_EQ(ds.recipe.augment.translate, 0);
+  EXPECT_EQ(d.recipe.epochs, 250);
   for (const PointPreset& each : point_presets()) EXPECT_FALSE(each.reference.empty()) << each.name;
   EXPECT_FALSE(is_point_preset("shrec_16"));
   try {

@@ -3,6 +3,7 @@
 // checkpoints round-trip with their metadata.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -15,6 +16,8 @@
 #include "geograd/models/points/inference.h"
 #include "geograd/models/points/model_file.h"
 #include "geograd/models/points/train.h"
+#include "geograd/models/pointnet/set_abstraction.h"
+#include "geograd/nn/norm.h"
 #include "io/io_test_util.h"
 #include "models/points_test_data.h"
 
@@ -182,5 +185,70 @@ TEST(PointTrain, SegmentationRunsOnHumanSegMini) {
   for (size_t i = 1; i < seg.points.size(); i += 3) {
     EXPECT_GE(seg.points[i], lo - 1e-4);
     EXPECT_LE(seg.points[i], hi + 1e-4);
+  }
+}
+
+namespace {
+// The tiny network with two spies: a BatchNorm whose momentum each training
+// forward records, and an unused set-abstraction MLP (no gradient reaches it, so
+// it keeps the weights the recipe initialised).
+class RecipeSpy : public geograd::testing::TinyPointNetwork {
+ public:
+  RecipeSpy(const PointModelConfig& c, std::vector<double>* momenta) : TinyPointNetwork(c), momenta_(momenta) {
+    bn = register_module("bn", std::make_shared<nn::BatchNorm>(4));
+    sa = register_module("sa", std::make_shared<models::pointnet::GroupMlp>(
+                                   models::pointnet::GroupScale{0.2, 8, {32, 32}}, 29, false));
+  }
+  Tensor forward(const PointBatch& batch) override {
+    if (is_training()) momenta_->push_back(bn->options.momentum.value_or(-1));
+    return TinyPointNetwork::forward(batch);
+  }
+  std::shared_ptr<nn::BatchNorm> bn;
+  std::shared_ptr<models::pointnet::GroupMlp> sa;
+
+ private:
+  std::vector<double>* momenta_;
+};
+}  // namespace
+
+TEST(PointTrain, PointNet2SegmentationRecipeDecaysBatchNormMomentumAndXavierInitialisesSetAbstractions) {
+  const PointRecipe r = find_point_preset("pointnet2-seg").recipe;
+  EXPECT_EQ(bn_momentum_at(r, 0), 0.1);
+  EXPECT_EQ(bn_momentum_at(r, 19), 0.1);
+  EXPECT_EQ(bn_momentum_at(r, 20), 0.05);
+  EXPECT_EQ(bn_momentum_at(r, 60), 0.0125);
+  EXPECT_EQ(bn_momentum_at(r, 80), 0.01);  // floored
+  EXPECT_EQ(bn_momentum_at(find_point_preset("dgcnn-seg").recipe, 80), 0.1);
+
+  ScratchDir dir;
+  PointTrainRequest req;
+  req.preset = "pointnet2-seg";
+  req.data_dir = std::string(GEOGRAD_REPO_DATA) + "/human_seg_mini";
+  req.out_path = dir.file("seg.safetensors");
+  req.epochs = 21;
+  req.batch_size = 6;
+  req.num_points = 64;
+  req.quiet = true;
+  std::vector<double> momenta;
+  std::map<std::string, Tensor> sa_state;
+  const NetworkBuilder spy = [&](const PointModelConfig& c) -> std::unique_ptr<PointNetwork> {
+    return std::make_unique<RecipeSpy>(c, &momenta);
+  };
+  train_points(req, spy);
+  ASSERT_EQ(momenta.size(), 42u);  // 12 meshes in batches of 6, 21 epochs
+  for (size_t i = 0; i < 40; ++i) EXPECT_EQ(momenta[i], 0.1) << i;
+  EXPECT_EQ(momenta[40], 0.05);
+  EXPECT_EQ(momenta[41], 0.05);
+
+  const PointModel trained = load_point_model(req.out_path, nullptr, spy);
+  auto& net = dynamic_cast<RecipeSpy&>(*trained.net);
+  for (int layer : {0, 3}) {  // Linear, BatchNorm, ReLU, Linear, ...
+    const auto linear = net.sa->mlp->at<nn::Linear>(layer);
+    const std::vector<float> w = linear->weight.to_vector<float>(), b = linear->bias.to_vector<float>();
+    double sq = 0;
+    for (float v : w) sq += double(v) * v;
+    const double expected = std::sqrt(2.0 / double(linear->in_features + linear->out_features));
+    EXPECT_NEAR(std::sqrt(sq / double(w.size())), expected, 0.1 * expected) << layer;
+    for (float v : b) EXPECT_EQ(v, 0.0f) << layer;
   }
 }

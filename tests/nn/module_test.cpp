@@ -109,6 +109,19 @@ TEST(Module, TrainEvalPropagatesToEveryDescendant) {
   EXPECT_FALSE(added->conv->is_training());
 }
 
+TEST(Module, ApplyVisitsEveryModuleParentFirst) {
+  Net net(3, 4, 2);
+  std::vector<const Module*> seen;
+  net.apply([&](Module& m) { seen.push_back(&m); });
+  const std::vector<const Module*> expected = {&net, net.down.get(), net.down->at<Block>(0).get(),
+                                               net.down->at<Block>(0)->conv.get(), net.down->at<Block>(1).get(),
+                                               net.down->at<Block>(1)->conv.get(), net.head.get()};
+  EXPECT_EQ(seen, expected);
+  int linears = 0;
+  net.apply([&](Module& m) { linears += dynamic_cast<Linear*>(&m) != nullptr; });
+  EXPECT_EQ(linears, 3);
+}
+
 TEST(Module, ZeroGradClearsEveryParameter) {
   Net net(3, 4, 2);
   Tensor x = Tensor::uniform({5, 3}, -1, 1);

@@ -12,6 +12,7 @@
 // see one TensorImpl. Everything that changes a module's tensors afterwards
 // (load_state, to, optimisers) therefore writes into the existing TensorImpl and
 // never swaps it, which keeps every handle valid.
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -46,6 +47,10 @@ class Module {
   const std::vector<std::pair<std::string, std::shared_ptr<Module>>>& named_children() const {
     return children_;
   }
+
+  // Calls fn on this module, then on every descendant, depth first in
+  // registration order (torch's Module.apply).
+  void apply(const std::function<void(Module&)>& fn);
 
   // Training mode (dropout active, batch statistics) propagates to all children;
   // a child registered later takes its parent's current mode.

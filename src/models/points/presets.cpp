@@ -12,9 +12,13 @@ PointPreset dgcnn(const std::string& task) {
   PointPreset p;
   p.name = "dgcnn-" + task;
   p.summary = "DGCNN (EdgeConv, k = 20) " + std::string(task == "cls" ? "classifier" : "part segmenter");
-  p.reference = "WangYueFt/dgcnn pytorch/main.py: SGD lr 0.1 (lr x 100), momentum 0.9, wd 1e-4, cosine to 1e-3 over "
-                "250 epochs, batch 32, label smoothing 0.2 (cls), per-axis scale U[2/3, 3/2] + translate "
-                "U[-0.2, 0.2] + shuffle";
+  p.reference = task == "cls"
+                    ? "WangYueFt/dgcnn pytorch/main.py: SGD lr 0.1 (lr x 100), momentum 0.9, wd 1e-4, cosine to 1e-3 "
+                      "over 250 epochs, batch 32, label smoothing 0.2, per-axis scale U[2/3, 3/2] + translate "
+                      "U[-0.2, 0.2] + shuffle"
+                    : "antao97/dgcnn.pytorch main_semseg_s3dis.py: SGD lr 0.1 (lr x 100), momentum 0.9, wd 1e-4, "
+                      "cosine to 1e-3 over 100 epochs, batch 32, no label smoothing, shuffled points, no other "
+                      "augmentation";
   p.config.architecture = "dgcnn";
   p.config.task = task;
   p.config.num_points = task == "cls" ? 1024 : 2048;
@@ -28,14 +32,16 @@ PointPreset dgcnn(const std::string& task) {
   r.weight_decay = 1e-4;
   r.schedule = "cosine";
   r.eta_min = 1e-3;
-  r.epochs = 250;
+  r.epochs = task == "cls" ? 250 : 100;
   r.batch_size = 32;
-  r.label_smoothing = task == "cls" ? 0.2 : 0.0;
-  r.augment.scale_lo = 2.0 / 3.0;
-  r.augment.scale_hi = 3.0 / 2.0;
-  r.augment.scale_per_axis = true;
-  r.augment.translate = 0.2;
   r.augment.shuffle = true;
+  if (task == "cls") {
+    r.label_smoothing = 0.2;
+    r.augment.scale_lo = 2.0 / 3.0;
+    r.augment.scale_hi = 3.0 / 2.0;
+    r.augment.scale_per_axis = true;
+    r.augment.translate = 0.2;
+  }
   return p;
 }
 
@@ -80,8 +86,9 @@ PointPreset pointnet2(const std::string& architecture, const std::string& task) 
                       "0.7), 200 epochs, batch 24; augmentation scale U[0.8, 1.25] + shift U[-0.1, 0.1] (as "
                       "charlesq34/pointnet2) + jitter N(0, 0.01^2) clipped 0.05"
                     : "yanx27/Pointnet_Pointnet2_pytorch train_partseg.py: Adam 1e-3, wd 1e-4, lr x 0.5 every 20 "
-                      "epochs floored at 1e-5, 251 epochs, batch 16, 2048 points, scale U[0.8, 1.25] + shift "
-                      "U[-0.1, 0.1]";
+                      "epochs floored at 1e-5, BatchNorm momentum 0.1 x 0.5 every 20 epochs floored at 0.01, "
+                      "Xavier-normal set abstractions, 251 epochs, batch 16, 2048 points, scale U[0.8, 1.25] + "
+                      "shift U[-0.1, 0.1]";
   p.config.architecture = architecture;
   p.config.task = task;
   p.config.num_points = task == "cls" ? 1024 : 2048;
@@ -102,6 +109,9 @@ PointPreset pointnet2(const std::string& architecture, const std::string& task) 
   if (task == "cls") {
     r.augment.jitter_sigma = 0.01;
     r.augment.jitter_clip = 0.05;
+  } else {
+    r.bn_momentum_gamma = 0.5;
+    r.xavier_set_abstractions = true;
   }
   return p;
 }

@@ -1,13 +1,18 @@
 #include "geograd/models/points/train.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "geograd/core/error.h"
 #include "geograd/core/random.h"
 #include "geograd/models/points/config_json.h"
 #include "geograd/models/points/data.h"
 #include "geograd/models/points/evaluate.h"
+#include "geograd/models/pointnet/set_abstraction.h"
 #include "geograd/models/points/model_file.h"
+#include "geograd/nn/init.h"
+#include "geograd/nn/linear.h"
+#include "geograd/nn/norm.h"
 #include "geograd/ops/ops.h"
 #include "geograd/optim/adam.h"
 #include "geograd/optim/sgd.h"
@@ -38,7 +43,30 @@ PointPreset resolve_preset(const PointTrainRequest& req) {
   return p;
 }
 
+double bn_momentum_at(const PointRecipe& r, int epoch) {
+  return std::max(r.bn_momentum * std::pow(r.bn_momentum_gamma, epoch / r.step_size), r.bn_momentum_floor);
+}
+
 namespace {
+
+void set_bn_momentum(nn::Module& net, double momentum) {
+  net.apply([momentum](nn::Module& m) {
+    if (auto* bn = dynamic_cast<nn::BatchNorm*>(&m)) bn->options.momentum = momentum;
+  });
+}
+
+void xavier_set_abstractions(nn::Module& net) {
+  net.apply([](nn::Module& m) {
+    auto* group = dynamic_cast<pointnet::GroupMlp*>(&m);
+    if (!group) return;
+    group->apply([](nn::Module& layer) {
+      auto* linear = dynamic_cast<nn::Linear*>(&layer);
+      if (!linear) return;
+      nn::init::xavier_normal(linear->weight);
+      if (linear->bias.defined()) nn::init::zeros(linear->bias);
+    });
+  });
+}
 
 class PointTask : public train::Task {
  public:
@@ -56,6 +84,7 @@ class PointTask : public train::Task {
     std::vector<const PointExample*> examples;
     for (int64_t i : idx) examples.push_back(&train_[i]);
     const Batch batch = make_batch(examples, model_.config, &recipe_.augment, seed_, epoch, idx);
+    if (recipe_.bn_momentum_gamma != 1) set_bn_momentum(*model_.net, bn_momentum_at(recipe_, epoch - 1));
     model_.net->train();
     const Tensor logits = model_.net->forward(batch.input);
     Tensor loss = cross_entropy(logits, batch.targets, ce_);
@@ -138,6 +167,7 @@ train::TrainSummary train_points(const PointTrainRequest& req, const NetworkBuil
 
   manual_seed(req.seed);
   model.net = build(model.config);
+  if (preset.recipe.xavier_set_abstractions) xavier_set_abstractions(*model.net);
   model.info.seed = req.seed;
   std::unique_ptr<optim::Optimizer> optimizer = make_optimizer(preset.recipe, model.net->parameters());
   optim::LrScheduler scheduler(*optimizer, make_schedule(preset.recipe));

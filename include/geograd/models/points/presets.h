@@ -39,6 +39,13 @@ struct PointRecipe {
   int epochs = 250, batch_size = 32;
   // DGCNN's smoothing: target (1 - eps) on the true class, eps / (C - 1) on each other.
   double label_smoothing = 0;
+  // BatchNorm momentum (torch's: the new batch's weight) for epoch e:
+  // bn_momentum * bn_momentum_gamma^floor(e / step_size), never below
+  // bn_momentum_floor; gamma 1 leaves every layer at its own momentum (0.1).
+  double bn_momentum = 0.1, bn_momentum_gamma = 1, bn_momentum_floor = 0.01;
+  // Xavier-normal weights and zero biases for the set abstractions' shared MLPs
+  // (the Conv2d layers that yanx27's train_partseg.py re-initialises).
+  bool xavier_set_abstractions = false;
   PointAugment augment;
 };
 

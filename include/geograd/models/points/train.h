@@ -36,6 +36,9 @@ PointPreset resolve_preset(const PointTrainRequest& request);
 // DGCNN's smoothing (1 - eps on the true class, eps / (C - 1) on each other)
 // expressed as torch's label_smoothing (1 - e + e / C, e / C): e = eps C / (C - 1).
 double torch_label_smoothing(double dgcnn_eps, int num_classes);
+// The recipe's BatchNorm momentum in epoch `epoch` (0-based), set on every
+// BatchNorm before each batch when the recipe decays it.
+double bn_momentum_at(const PointRecipe& recipe, int epoch);
 
 train::TrainSummary train_points(const PointTrainRequest& request, const NetworkBuilder& build = make_point_network);
 
