@@ -98,8 +98,8 @@ Command add_train_command(CLI::App& app, const Globals& globals) {
   CLI::App* sub = app.add_subcommand("train", "Train a model on a dataset folder (MeshCNN layout, or point clouds)");
   sub->add_option("--preset", opt->req.preset, "Configuration: " + presets)->required();
   sub->add_option("--data", opt->req.data_dir,
-                  "Dataset root (<class>/{train,test}/<files>, <class>/<files> for point models, or {train,test}/ + "
-                  "seg/)")
+                  "Dataset root (<class>/{train,test}/<files>; for point models also <class>/<files> or "
+                  "ModelNet's lists; or {train,test}/ + seg/)")
       ->required()
       ->check(CLI::ExistingDirectory);
   sub->add_option("--out", opt->req.out_path, "Best checkpoint; MODEL.last.safetensors, MODEL.metrics.jsonl and "

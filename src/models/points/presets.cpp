@@ -52,9 +52,10 @@ PointPreset pointnet(const std::string& task) {
   p.reference = task == "cls"
                     ? "charlesq34/pointnet train.py: Adam 1e-3, batch 32, 250 epochs, lr x 0.7 every 200k samples "
                       "(about 20 ModelNet40 epochs, here every 20 epochs) floored at 1e-5, up-axis rotation + jitter "
-                      "N(0, 0.01^2) clipped 0.05"
+                      "N(0, 0.01^2) clipped 0.05; BatchNorm momentum a constant 0.1 as fxia22/pointnet.pytorch "
+                      "(the peer it is compared with), where the TF code decays it from 0.5"
                     : "charlesq34/pointnet part_seg/train.py: Adam 1e-3, batch 32, 200 epochs, lr x 0.5 every 20 "
-                      "epochs floored at 1e-5, 2048 points; augmentation as the classifier's";
+                      "epochs floored at 1e-5, 2048 points; augmentation and BatchNorm momentum as the classifier's";
   p.config.architecture = "pointnet";
   p.config.task = task;
   p.config.num_points = task == "cls" ? 1024 : 2048;
