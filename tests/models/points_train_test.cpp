@@ -45,6 +45,19 @@ PointTrainRequest toy_request(const ScratchDir& dir, const std::string& out) {
   return r;
 }
 
+// The shipped 12-mesh human_seg subset in batches of 6, into dir/seg.safetensors.
+PointTrainRequest human_seg_mini_request(const ScratchDir& dir, const std::string& preset, int epochs, int points) {
+  PointTrainRequest r;
+  r.preset = preset;
+  r.data_dir = std::string(GEOGRAD_REPO_DATA) + "/human_seg_mini";
+  r.out_path = dir.file("seg.safetensors");
+  r.epochs = epochs;
+  r.batch_size = 6;
+  r.num_points = points;
+  r.quiet = true;
+  return r;
+}
+
 int count_lines(const std::string& path) {
   std::ifstream in(path);
   int n = 0;
@@ -157,14 +170,7 @@ TEST(PointModelFile, RoundTripKeepsWeightsConfigAndMetadata) {
 
 TEST(PointTrain, SegmentationRunsOnHumanSegMini) {
   ScratchDir dir;
-  PointTrainRequest r;
-  r.preset = "pointnet-seg";
-  r.data_dir = std::string(GEOGRAD_REPO_DATA) + "/human_seg_mini";
-  r.out_path = dir.file("seg.safetensors");
-  r.epochs = 1;
-  r.batch_size = 6;
-  r.num_points = 256;
-  r.quiet = true;
+  const PointTrainRequest r = human_seg_mini_request(dir, "pointnet-seg", 1, 256);
   const train::TrainSummary s = train_points(r, kTiny);
   const auto& t = s.last().test;
   ASSERT_TRUE(t.count("miou") && t.count("accuracy"));
@@ -221,14 +227,7 @@ TEST(PointTrain, PointNet2SegmentationRecipeDecaysBatchNormMomentumAndXavierInit
   EXPECT_EQ(bn_momentum_at(find_point_preset("dgcnn-seg").recipe, 80), 0.1);
 
   ScratchDir dir;
-  PointTrainRequest req;
-  req.preset = "pointnet2-seg";
-  req.data_dir = std::string(GEOGRAD_REPO_DATA) + "/human_seg_mini";
-  req.out_path = dir.file("seg.safetensors");
-  req.epochs = 21;
-  req.batch_size = 6;
-  req.num_points = 64;
-  req.quiet = true;
+  const PointTrainRequest req = human_seg_mini_request(dir, "pointnet2-seg", 21, 64);
   std::vector<double> momenta;
   std::map<std::string, Tensor> sa_state;
   const NetworkBuilder spy = [&](const PointModelConfig& c) -> std::unique_ptr<PointNetwork> {
