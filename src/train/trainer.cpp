@@ -105,7 +105,8 @@ TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& sc
   for (int epoch = static_cast<int>(scheduler.epoch()) + 1; epoch <= last_epoch; ++epoch) {
     // One generator per epoch, so a resumed run shuffles as an uninterrupted one.
     const std::vector<int> order = Rng(hash_draw(opt.seed ^ 0x5eedull, epoch)).permutation(static_cast<int>(n));
-    const int num_batches = static_cast<int>((n + opt.batch_size - 1) / opt.batch_size);
+    const int num_batches = static_cast<int>(opt.drop_last && n >= opt.batch_size ? n / opt.batch_size
+                                                                                 : (n + opt.batch_size - 1) / opt.batch_size);
     progress.start_epoch(epoch, num_batches);
     EpochRecord rec;
     rec.epoch = epoch;

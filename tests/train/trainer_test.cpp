@@ -18,10 +18,11 @@ namespace {
 // Test accuracy follows a script; save() writes the epoch it saves into the file.
 class ScriptedTask : public train::Task {
  public:
-  explicit ScriptedTask(std::vector<double> accuracy) : accuracy_(std::move(accuracy)) {}
-  int64_t num_train() const override { return 4; }
+  explicit ScriptedTask(std::vector<double> accuracy, int64_t n = 4) : accuracy_(std::move(accuracy)), n_(n) {}
+  int64_t num_train() const override { return n_; }
   train::StepResult train_batch(const std::vector<int64_t>& idx, int epoch) override {
     epoch_ = epoch;
+    batch_sizes.push_back(idx.size());
     Tensor::zeros({1 << 16});  // a training buffer, parked when freed
     return {1.0 * static_cast<double>(idx.size()), 0, static_cast<int64_t>(idx.size())};
   }
@@ -30,6 +31,7 @@ class ScriptedTask : public train::Task {
     return {{"accuracy", accuracy_.at(epoch_ - 1)}};
   }
   int64_t parked_at_evaluation = -1;
+  std::vector<size_t> batch_sizes;
   void save(const std::string& path, const std::map<std::string, std::string>& extra,
             const std::map<std::string, Tensor>&) override {
     std::ofstream(path) << extra.at("epoch");
@@ -37,6 +39,7 @@ class ScriptedTask : public train::Task {
 
  private:
   std::vector<double> accuracy_;
+  int64_t n_;
   int epoch_ = 0;
 };
 
@@ -115,4 +118,19 @@ TEST(Trainer, ResumeWithoutItsHistoryIsAClearError) {
   std::ofstream(train::metrics_path(out)) << "{\"epoch\":1,\"lr\":0.1,\"loss\":1,\"train_accuracy\":0,\"seconds\":1}\n";
   EXPECT_THROW(run.fit(task, 2, 0), Error);  // one epoch recorded, two to resume from
   std::filesystem::remove_all(dir);
+}
+
+TEST(Trainer, DropLastSkipsThePartialBatchUnlessTheSplitIsSmallerThanABatch) {
+  TrainRun run("");
+  run.options.epochs = 2, run.options.batch_size = 4;
+  ScriptedTask keep({0.5, 0.5}, 10);
+  run.fit(keep, 0, 0);
+  EXPECT_EQ(keep.batch_sizes, (std::vector<size_t>{4, 4, 2, 4, 4, 2}));
+  run.options.drop_last = true;
+  ScriptedTask drop({0.5, 0.5}, 10);
+  run.fit(drop, 0, 0);
+  EXPECT_EQ(drop.batch_sizes, (std::vector<size_t>{4, 4, 4, 4}));
+  ScriptedTask small({0.5, 0.5}, 3);
+  run.fit(small, 0, 0);
+  EXPECT_EQ(small.batch_sizes, (std::vector<size_t>{3, 3}));
 }

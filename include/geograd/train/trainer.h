@@ -49,6 +49,9 @@ struct TrainerOptions {
   int epochs = 1;          // length of the schedule
   int stop_after = 0;      // > 0: return after this epoch (the run can be resumed)
   int batch_size = 16;
+  // Skip an epoch's last, partial batch (torch's DataLoader drop_last, which the
+  // point models' references set); a split smaller than one batch still trains.
+  bool drop_last = false;
   uint64_t seed = 0;
   std::string out_path;  // MODEL.safetensors; empty = write nothing
   bool quiet = false;

@@ -190,6 +190,7 @@ train::TrainSummary train_points(const PointTrainRequest& req, const NetworkBuil
   opt.epochs = preset.recipe.epochs;
   if (req.stop_after) opt.stop_after = *req.stop_after;
   opt.batch_size = preset.recipe.batch_size;
+  opt.drop_last = true;  // as every reference's loader
   opt.seed = req.seed;
   opt.out_path = req.out_path;
   opt.quiet = req.quiet;
