@@ -12,7 +12,10 @@
 //     SA(128, 0.4, 64, [128,128,256]), SA(all, [256,512,1024]); FP [256,256],
 //     [256,128], [128,128,128], the last with the level-0 skip [one-hot category
 //     (if num_categories > 0), xyz, features]; Linear 128 (BN, ReLU, dropout p)
-//     -> classes per point.
+//     -> classes per point. This is the TF reference's network (charlesq34/pointnet2
+//     models/pointnet2_part_seg.py); yanx27's port, whose training recipe the
+//     pointnet2-seg preset follows, groups 32 points in SA1 and, without normals,
+//     feeds xyz twice into the last FP.
 // Extra per-point features (config.input_features, e.g. normals) enter SA1 beside
 // the local xyz. The centre counts 512 / 128 scale down with config.num_points
 // below 1024 (scaled_npoint); a cloud with fewer points than centres is an error.
