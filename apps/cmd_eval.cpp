@@ -41,14 +41,17 @@ void eval_points(const std::string& model_path, const std::string& data, const s
       j["miou"] = r.miou;
     else
       j["mean_class_accuracy"] = r.mean_class_accuracy;
+    if (r.has_faces) j["face_accuracy"] = r.face_accuracy;
     print_json(j);
     return;
   }
   out() << split << " split of " << data << ": " << r.clouds << " clouds\n";
-  if (seg)
+  if (seg) {
     out() << "point accuracy " << r.accuracy << "\nmean IoU over parts " << r.miou << "\n";
-  else
+    if (r.has_faces) out() << "face accuracy " << r.face_accuracy << " (each face labelled by its nearest point)\n";
+  } else {
     out() << "accuracy " << r.accuracy << "\nmean class accuracy " << r.mean_class_accuracy << "\n";
+  }
 }
 }  // namespace
 

@@ -147,6 +147,11 @@ TEST_F(CliPoints, TrainThenSegmentAndEvalASegmenter) {
   EXPECT_EQ(ej["clouds"], 4);
   EXPECT_TRUE(ej.contains("miou"));
   EXPECT_LE(ej["miou"].get<double>(), 1.0);
+  ASSERT_TRUE(ej.contains("face_accuracy"));  // the clouds come from labelled meshes
+  EXPECT_GT(ej["face_accuracy"].get<double>(), 0.0);
+  EXPECT_LE(ej["face_accuracy"].get<double>(), 1.0);
+  const Outcome text = geograd("eval --model '" + model + "' --data '" + kHuman + "'");
+  EXPECT_TRUE(contains(text.out, "face accuracy ")) << text.out;
 }
 
 TEST_F(CliPoints, SampleWritesTheTrainingPointsForPeers) {

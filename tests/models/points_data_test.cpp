@@ -10,6 +10,7 @@
 
 #include "geograd/models/points/augment.h"
 #include "geograd/models/points/data.h"
+#include "geograd/models/points/evaluate.h"
 #include "io/io_test_util.h"
 #include "models/points_test_data.h"
 
@@ -177,6 +178,14 @@ TEST(PointData, HumanSegMiniCarriesLabelsOfEveryPart) {
   for (const PointExample& ex : clouds) {
     ASSERT_EQ(ex.point_labels.size(), 2048u);
     seen.insert(ex.point_labels.begin(), ex.point_labels.end());
+    // The face centroids sit in the points' frame: a point's nearest centroid is
+    // nearly always one of its own part.
+    ASSERT_GT(ex.face_labels.size(), 1000u);
+    ASSERT_EQ(ex.face_centroids.size(), 3 * ex.face_labels.size());
+    const std::vector<int32_t> nearest = nearest_labels(ex.xyz, ex.face_centroids, ex.face_labels.data());
+    int64_t same = 0;
+    for (size_t i = 0; i < nearest.size(); ++i) same += nearest[i] == ex.point_labels[i];
+    EXPECT_GT(same, 0.95 * 2048) << ex.name;
   }
   EXPECT_EQ(seen.size(), 8u);
 }

@@ -139,3 +139,41 @@ TEST(PointMetrics, MeanIouCountsAPartAbsentFromBothAsOne) {
   EXPECT_DOUBLE_EQ(m.accuracy, 7.0 / 8);
   EXPECT_DOUBLE_EQ(m.miou, ((0.5 + 2.0 / 3 + 1) / 3 + 1) / 2);
 }
+
+namespace {
+// Predicts part 1 where x > 0, part 0 elsewhere.
+class SignOfX : public PointNetwork {
+ public:
+  Tensor forward(const PointBatch& batch) override {
+    const std::vector<float> xyz = batch.xyz.to_vector<float>();
+    std::vector<float> logits;
+    for (size_t i = 0; i < xyz.size(); i += 3) logits.insert(logits.end(), {-xyz[i], xyz[i]});
+    return Tensor::from_vector(logits, Shape{batch.xyz.size(0), batch.xyz.size(1), 2});
+  }
+};
+
+PointExample line_cloud(std::vector<float> face_x, std::vector<int32_t> face_labels) {
+  PointExample ex;
+  for (float x : {-1.0f, -0.5f, 0.5f, 1.0f}) ex.xyz.insert(ex.xyz.end(), {x, 0, 0});
+  ex.point_labels = {0, 0, 1, 1};
+  for (float x : face_x) ex.face_centroids.insert(ex.face_centroids.end(), {x, 0.1f, 0});
+  ex.face_labels = std::move(face_labels);
+  return ex;
+}
+}  // namespace
+
+TEST(PointMetrics, FaceAccuracyLabelsEveryFaceByItsNearestPoint) {
+  PointModelConfig c;
+  c.task = "seg", c.num_points = 4, c.num_classes = 2;
+  SignOfX net;
+  // Cloud 0: the face at -0.4 (part 1) takes the label of the point at -0.5 (0):
+  // 3 of 4 faces right. Cloud 1: both faces right.
+  std::vector<PointExample> clouds = {line_cloud({-0.9f, -0.4f, 0.6f, 0.1f}, {0, 1, 1, 1}),
+                                      line_cloud({-0.7f, 0.8f}, {0, 1})};
+  const PointEvalResult r = evaluate(net, clouds, c, 1);
+  EXPECT_DOUBLE_EQ(r.accuracy, 1.0);
+  ASSERT_TRUE(r.has_faces);
+  EXPECT_DOUBLE_EQ(r.face_accuracy, (0.75 + 1.0) / 2);
+  clouds[1].face_labels.clear();  // a cloud without faces: no face metric
+  EXPECT_FALSE(evaluate(net, clouds, c, 1).has_faces);
+}

@@ -7,8 +7,16 @@
 
 namespace geograd::points {
 
-// xyz: n x 3, in place. Errors (naming `source`): empty, non-finite, all points
-// in one place.
-void normalize_unit_sphere(std::vector<float>& xyz, const std::string& source);
+// The map x -> (x - centre) * scale.
+struct UnitSphereMap {
+  double centre[3] = {0, 0, 0};
+  double scale = 1;
+  void apply(std::vector<float>& xyz) const;  // n x 3, in place
+};
+
+// xyz: n x 3, in place; returns the map it applied (to carry other points of the
+// same object into the cloud's frame). Errors (naming `source`): empty,
+// non-finite, all points in one place.
+UnitSphereMap normalize_unit_sphere(std::vector<float>& xyz, const std::string& source);
 
 }  // namespace geograd::points

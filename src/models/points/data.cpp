@@ -34,9 +34,11 @@ void check_sizes(const std::string& path, const CloudOptions& o) {
                 " neighbours");
 }
 
-// Samples a triangle mesh; face_of receives each point's face.
+// Samples a triangle mesh; face_of receives each point's face, map (if given) the
+// normalisation it applied.
 PointExample sample_mesh(const std::string& path, const std::vector<double>& vertices,
-                         const std::vector<int32_t>& faces, const CloudOptions& o, std::vector<int32_t>& face_of) {
+                         const std::vector<int32_t>& faces, const CloudOptions& o, std::vector<int32_t>& face_of,
+                         ::geograd::points::UnitSphereMap* map = nullptr) {
   PointExample ex;
   ex.path = path;
   ex.name = fs::path(path).stem().string();
@@ -50,7 +52,8 @@ PointExample sample_mesh(const std::string& path, const std::vector<double>& ver
   ex.normals = std::move(s.normals);
   face_of = std::move(s.face);
   if (o.keep_original) ex.original_xyz = ex.xyz;
-  ::geograd::points::normalize_unit_sphere(ex.xyz, path);
+  const ::geograd::points::UnitSphereMap m = ::geograd::points::normalize_unit_sphere(ex.xyz, path);
+  if (map) *map = m;
   return ex;
 }
 
@@ -108,9 +111,14 @@ PointExample load_labelled_mesh(const std::string& mesh_path, const std::string&
     throw IoError(std::string(e.what()) + " (labels from " + eseg_path + ")");
   }
   std::vector<int32_t> face_of;
-  PointExample ex = sample_mesh(mesh_path, soup.vertices, kept, o, face_of);
+  ::geograd::points::UnitSphereMap map;
+  PointExample ex = sample_mesh(mesh_path, soup.vertices, kept, o, face_of, &map);
   ex.point_labels.resize(face_of.size());
   for (size_t i = 0; i < face_of.size(); ++i) ex.point_labels[i] = face_label[face_of[i]];
+  const std::vector<double> centroids = face_centroids(soup.vertices, kept);
+  ex.face_centroids.assign(centroids.begin(), centroids.end());
+  map.apply(ex.face_centroids);
+  ex.face_labels = std::move(face_label);
   return ex;
 }
 

@@ -6,6 +6,7 @@
 #include "geograd/autograd/grad_mode.h"
 #include "geograd/core/error.h"
 #include "geograd/ops/ops.h"
+#include "geograd/points/knn.h"
 
 namespace geograd::models::points {
 
@@ -28,6 +29,38 @@ Tensor predict(PointNetwork& net, const std::vector<const PointExample*>& exampl
   }
   return out;
 }
+
+template <class T>
+std::vector<int32_t> nearest_labels(const std::vector<T>& queries, const std::vector<T>& points,
+                                    const int32_t* labels) {
+  auto to_tensor = [](const std::vector<T>& v) {
+    return Tensor::from_vector(std::vector<float>(v.begin(), v.end()), Shape{1, static_cast<int64_t>(v.size() / 3), 3});
+  };
+  const std::vector<int32_t> nearest =
+      ::geograd::points::knn_search(to_tensor(queries), to_tensor(points), 1).index.template to_vector<int32_t>();
+  std::vector<int32_t> out(nearest.size());
+  for (size_t i = 0; i < nearest.size(); ++i) out[i] = labels[nearest[i]];
+  return out;
+}
+template std::vector<int32_t> nearest_labels(const std::vector<float>&, const std::vector<float>&, const int32_t*);
+template std::vector<int32_t> nearest_labels(const std::vector<double>&, const std::vector<double>&, const int32_t*);
+
+namespace {
+// MeshCNN's hard face accuracy for clouds sampled from labelled meshes (see evaluate.h).
+double face_accuracy(const std::vector<PointExample>& examples, const std::vector<int32_t>& predicted,
+                     int64_t points_per_cloud) {
+  double sum = 0;
+  for (size_t i = 0; i < examples.size(); ++i) {
+    const PointExample& ex = examples[i];
+    const std::vector<int32_t> faces =
+        nearest_labels(ex.face_centroids, ex.xyz, predicted.data() + static_cast<int64_t>(i) * points_per_cloud);
+    int64_t right = 0;
+    for (size_t f = 0; f < faces.size(); ++f) right += faces[f] == ex.face_labels[f];
+    sum += static_cast<double>(right) / static_cast<double>(faces.size());
+  }
+  return sum / static_cast<double>(examples.size());
+}
+}  // namespace
 
 std::vector<int32_t> argmax_rows(const Tensor& probs) {
   const int64_t C = probs.size(-1), rows = probs.numel() / C;
@@ -108,6 +141,10 @@ PointEvalResult evaluate(PointNetwork& net, const std::vector<PointExample>& exa
   if (c.task == "seg") {
     const SegmentationMetrics m = segmentation_metrics(predicted, truth, r.clouds, c.num_classes);
     r.accuracy = m.accuracy, r.miou = m.miou;
+    r.has_faces = std::all_of(examples.begin(), examples.end(), [](const PointExample& ex) {
+      return !ex.face_labels.empty() && ex.face_centroids.size() == 3 * ex.face_labels.size();
+    });
+    if (r.has_faces) r.face_accuracy = face_accuracy(examples, predicted, c.num_points);
   } else {
     const ClassificationMetrics m = classification_metrics(predicted, truth, c.num_classes);
     r.accuracy = m.accuracy, r.mean_class_accuracy = m.mean_class_accuracy;

@@ -6,7 +6,6 @@
 #include "geograd/io/point_io.h"
 #include "geograd/models/points/data.h"
 #include "geograd/models/points/evaluate.h"
-#include "geograd/points/knn.h"
 
 namespace geograd::models::points {
 
@@ -22,19 +21,6 @@ CloudOptions options_of(const PointModel& model) {
   return o;
 }
 
-// labels[nearest of points to each query]; both x, y, z rows in the same frame.
-std::vector<int32_t> nearest_labels(const std::vector<double>& queries, const std::vector<double>& points,
-                                    const std::vector<int32_t>& labels) {
-  auto to_tensor = [](const std::vector<double>& v) {
-    std::vector<float> f(v.begin(), v.end());
-    return Tensor::from_vector(f, Shape{1, static_cast<int64_t>(v.size() / 3), 3});
-  };
-  const std::vector<int32_t> nearest =
-      ::geograd::points::knn_search(to_tensor(queries), to_tensor(points), 1).index.to_vector<int32_t>();
-  std::vector<int32_t> out(nearest.size());
-  for (size_t i = 0; i < nearest.size(); ++i) out[i] = labels[static_cast<size_t>(nearest[i])];
-  return out;
-}
 }  // namespace
 
 std::vector<CloudClassification> classify_files(PointModel& model, const std::vector<std::string>& paths,
@@ -68,16 +54,11 @@ CloudSegmentation segment_file(PointModel& model, const std::string& path) {
   if (input.is_mesh()) {
     s.vertices = std::move(input.mesh.vertices);
     s.faces = std::move(input.mesh.faces);
-    std::vector<double> centroids(s.faces.size());
-    for (size_t f = 0; f < s.faces.size(); f += 3)
-      for (size_t c = 0; c < 3; ++c)
-        centroids[f + c] = (s.vertices[3 * s.faces[f] + c] + s.vertices[3 * s.faces[f + 1] + c] +
-                            s.vertices[3 * s.faces[f + 2] + c]) / 3;
-    s.face_labels = nearest_labels(centroids, s.points, s.labels);
+    s.face_labels = nearest_labels(face_centroids(s.vertices, s.faces), s.points, s.labels.data());
   } else {
     const float* p = input.xyz.data<float>();
     s.input_points.assign(p, p + input.xyz.numel());
-    s.input_labels = nearest_labels(s.input_points, s.points, s.labels);
+    s.input_labels = nearest_labels(s.input_points, s.points, s.labels.data());
   }
   return s;
 }

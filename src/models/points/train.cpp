@@ -103,7 +103,11 @@ class PointTask : public train::Task {
   std::map<std::string, double> evaluate() override {
     if (test_.empty()) return {};
     const PointEvalResult r = points::evaluate(*model_.net, test_, model_.config, recipe_.batch_size);
-    if (model_.config.task == "seg") return {{"accuracy", r.accuracy}, {"miou", r.miou}};
+    if (model_.config.task == "seg") {
+      std::map<std::string, double> m{{"accuracy", r.accuracy}, {"miou", r.miou}};
+      if (r.has_faces) m["face_accuracy"] = r.face_accuracy;
+      return m;
+    }
     return {{"accuracy", r.accuracy}, {"mean_class_accuracy", r.mean_class_accuracy}};
   }
 

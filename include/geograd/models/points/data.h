@@ -45,6 +45,10 @@ struct PointExample {
   std::vector<float> xyz;             // N x 3, normalised
   std::vector<float> normals;         // N x 3 (surface or file normals), empty when the file has none
   std::vector<int32_t> point_labels;  // segmentation: N
+  // Segmentation from a mesh: the centroids of its labelled faces (F x 3, in the
+  // frame of xyz) and their labels, for per-face accuracy.
+  std::vector<float> face_centroids;
+  std::vector<int32_t> face_labels;
   std::vector<float> original_xyz;    // N x 3 before normalisation (only with CloudOptions::keep_original)
   std::vector<std::string> warnings;  // what reading the file repaired (polygons split into triangles)
 };
@@ -75,6 +79,16 @@ PointExample load_labelled_mesh(const std::string& mesh_path, const std::string&
 std::vector<int32_t> face_labels_from_edges(const std::string& source, const std::vector<double>& vertices,
                                             const std::vector<int32_t>& faces, const std::vector<int32_t>& edge_labels,
                                             std::vector<int32_t>& kept_faces);
+
+// Triangle centroids, F x 3, of V x 3 vertices and F x 3 faces.
+template <class T>
+std::vector<T> face_centroids(const std::vector<T>& vertices, const std::vector<int32_t>& faces) {
+  std::vector<T> out(faces.size());
+  for (size_t f = 0; f < faces.size(); f += 3)
+    for (size_t c = 0; c < 3; ++c)
+      out[f + c] = (vertices[3 * faces[f] + c] + vertices[3 * faces[f + 1] + c] + vertices[3 * faces[f + 2] + c]) / 3;
+  return out;
+}
 
 // The files of one split ("train" or "test") for the task ("cls" or "seg").
 mesh::MeshDataset list_point_split(const std::string& root, const std::string& split, const std::string& task);

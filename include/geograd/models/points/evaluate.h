@@ -8,6 +8,10 @@
 //                   both prediction and truth scores 1, PointNet's protocol),
 //                   averaged over the parts, then over clouds. Our segmentation
 //                   sets hold one object category, so "parts" are all labels.
+//                   Clouds sampled from labelled meshes also give per-face
+//                   accuracy, as MeshCNN's hard face metric: every face takes the
+//                   label of the point nearest to its centroid (what `segment`
+//                   colours), against its own label; per mesh, then the mean.
 #include <cstdint>
 #include <vector>
 
@@ -38,11 +42,19 @@ struct PointEvalResult {
   double accuracy = 0;
   double mean_class_accuracy = 0;  // classification
   double miou = 0;                 // segmentation
+  double face_accuracy = 0;        // segmentation of meshes
+  bool has_faces = false;          // every cloud came from a labelled mesh
 };
 PointEvalResult evaluate(PointNetwork& net, const std::vector<PointExample>& examples, const PointModelConfig& config,
                          int batch_size);
 
 // Argmax over the last dim of (..., C) probabilities.
 std::vector<int32_t> argmax_rows(const Tensor& probabilities);
+
+// labels[the nearest of `points` to each query] (x, y, z rows in one frame; T is
+// float or double).
+template <class T>
+std::vector<int32_t> nearest_labels(const std::vector<T>& queries, const std::vector<T>& points,
+                                    const int32_t* labels);
 
 }  // namespace geograd::models::points
