@@ -12,6 +12,7 @@
 #include "geograd/models/meshcnn/evaluate.h"
 #include "geograd/models/meshcnn/model_file.h"
 #include "geograd/models/points/evaluate.h"
+#include "geograd/models/points/inference.h"
 #include "geograd/models/points/model_file.h"
 
 namespace geograd::cli {
@@ -26,12 +27,7 @@ void eval_points(const std::string& model_path, const std::string& data, const s
   GEOGRAD_CHECK(listing.classes == model.class_names, data, " has other classes than the model ", model_path,
                 " was trained on");
   GEOGRAD_CHECK(!listing.samples.empty(), data, ": the ", split, " split has no files");
-  CloudOptions o;
-  o.num_points = c.num_points;
-  o.k = c.k;
-  o.seed = model.info.seed;
-  o.need_normals = c.input_features == 3;
-  const PointEvalResult r = evaluate(*model.net, load_split(listing, c.task, o), c, batch);
+  const PointEvalResult r = evaluate(*model.net, load_split(listing, c.task, cloud_options(model)), c, batch);
   const bool seg = c.task == "seg";
   if (json) {
     nlohmann::ordered_json j = {{"model", model_path}, {"data", data}, {"split", split},

@@ -11,8 +11,7 @@ namespace geograd::models::points {
 
 namespace fs = std::filesystem;
 
-namespace {
-CloudOptions options_of(const PointModel& model) {
+CloudOptions cloud_options(const PointModel& model) {
   CloudOptions o;
   o.num_points = model.config.num_points;
   o.k = model.config.k;
@@ -21,13 +20,11 @@ CloudOptions options_of(const PointModel& model) {
   return o;
 }
 
-}  // namespace
-
 std::vector<CloudClassification> classify_files(PointModel& model, const std::vector<std::string>& paths,
                                                 int batch_size) {
   const PointModelConfig& c = model.config;
   GEOGRAD_CHECK(c.task == "cls", "this model segments point clouds; use `geograd segment`");
-  const CloudOptions o = options_of(model);
+  const CloudOptions o = cloud_options(model);
   const std::vector<PointExample> clouds =
       load_all<PointExample>(paths, [&](const std::string& path) { return load_cloud(path, o); });
   std::vector<const PointExample*> ptrs;
@@ -40,7 +37,7 @@ std::vector<CloudClassification> classify_files(PointModel& model, const std::ve
 CloudSegmentation segment_file(PointModel& model, const std::string& path) {
   const PointModelConfig& c = model.config;
   GEOGRAD_CHECK(c.task == "seg", "this model classifies point clouds; use `geograd classify`");
-  CloudOptions o = options_of(model);
+  CloudOptions o = cloud_options(model);
   o.keep_original = true;
   io::PointCloud input = io::read_point_cloud(path);
   const PointExample ex = load_cloud(input, path, o);

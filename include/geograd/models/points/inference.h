@@ -6,11 +6,15 @@
 #include <vector>
 
 #include "geograd/models/classification.h"
+#include "geograd/models/points/data.h"
 #include "geograd/models/points/model_file.h"
 
 namespace geograd::models::points {
 
 using CloudClassification = models::Classification;
+// How the model reads a file: its num_points, k, normals, and the checkpoint's seed.
+CloudOptions cloud_options(const PointModel& model);
+
 std::vector<CloudClassification> classify_files(PointModel& model, const std::vector<std::string>& paths,
                                                 int batch_size = 16);
 
