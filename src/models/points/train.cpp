@@ -5,10 +5,10 @@
 
 #include "geograd/core/error.h"
 #include "geograd/core/random.h"
+#include "geograd/models/pointnet/set_abstraction.h"
 #include "geograd/models/points/config_json.h"
 #include "geograd/models/points/data.h"
 #include "geograd/models/points/evaluate.h"
-#include "geograd/models/pointnet/set_abstraction.h"
 #include "geograd/models/points/model_file.h"
 #include "geograd/nn/init.h"
 #include "geograd/nn/linear.h"
