@@ -46,9 +46,10 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # epsilon keeps every vertex of the unit-sized chairs from sliding);
 # meshcnn-human-seg-exact-bf16: the same for the unit-sized humans, in bf16
 # (-noslide: exact features alone, to tell what the features and the slides each do);
-# meshcnn-coseg-vases-s1, -aliens-s1: meshcnn-coseg-vases / -aliens with seed 1, for
-# the spread between runs (vases and aliens are 29 and 66 units across, where the
-# reference's epsilon changes nothing, so exact features are no remedy there).
+# meshcnn-coseg-vases-exact: vases with exact features and slides (the reference
+# gives vases no augmentation); meshcnn-coseg-aliens-exact: exact features only
+# (the aliens preset slides already); meshcnn-coseg-vases-s1, -aliens-s1:
+# meshcnn-coseg-vases / -aliens with seed 1, for the spread between runs.
 # pointnet2-seg-human-e100: PointNet++'s first 100 of its 251 step-decay epochs on
 # human_seg (lr 3e-5 by then, at its 1e-5 floor from epoch 140; ~1.5 h of one core
 # instead of 3.8).
@@ -59,12 +60,14 @@ job_spec() {
     meshcnn-human-seg)      echo "geograd human_seg human_seg 0 fp32 200" ;;
     meshcnn-human-seg-e600-bf16) echo "geograd human_seg human_seg 0 bf16 600 500" ;;
     meshcnn-coseg-vases)    echo "geograd coseg_vases coseg_vases 0 fp32 200" ;;
+    meshcnn-coseg-vases-exact) echo "geograd coseg_vases coseg_vases 0 fp32 200 - --features exact --slide-verts 0.2" ;;
     meshcnn-coseg-vases-s1) echo "geograd coseg_vases coseg_vases 1 fp32 200" ;;
     meshcnn-coseg-chairs)   echo "geograd coseg_chairs coseg_chairs 0 fp32 200" ;;
     meshcnn-coseg-chairs-exact) echo "geograd coseg_chairs coseg_chairs 0 fp32 200 - --features exact --slide-verts 0.2" ;;
     meshcnn-human-seg-exact-bf16) echo "geograd human_seg human_seg 0 bf16 200 - --features exact --slide-verts 0.2" ;;
     meshcnn-human-seg-exact-noslide-bf16) echo "geograd human_seg human_seg 0 bf16 200 - --features exact --slide-verts 0" ;;
     meshcnn-coseg-aliens)   echo "geograd coseg_aliens coseg_aliens 0 fp32 200" ;;
+    meshcnn-coseg-aliens-exact) echo "geograd coseg_aliens coseg_aliens 0 fp32 200 - --features exact" ;;
     meshcnn-coseg-aliens-s1) echo "geograd coseg_aliens coseg_aliens 1 fp32 200" ;;
     pointnet-cls-shrec16)   echo "geograd pointnet-cls shrec_16 0" ;;
     dgcnn-cls-shrec16)      echo "geograd dgcnn-cls shrec_16 0" ;;
@@ -85,7 +88,7 @@ job_spec() {
     *) return 1 ;;
   esac
 }
-jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-human-seg-exact-noslide-bf16 meshcnn-coseg-vases-s1 meshcnn-coseg-aliens meshcnn-coseg-aliens-s1
+jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-human-seg-exact-noslide-bf16 meshcnn-coseg-vases-exact meshcnn-coseg-vases-s1 meshcnn-coseg-aliens meshcnn-coseg-aliens-exact meshcnn-coseg-aliens-s1
 pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human pointnet2-seg-human-e100
 ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-dgcnn-cls-shrec16-e60-s1 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
 
