@@ -13,6 +13,7 @@
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/loss.h"
 #include "geograd/ops/reduce.h"
+#include "geograd/optim/sgd.h"
 #include "geograd/points/knn.h"
 #include "golden/golden_util.h"
 
@@ -123,4 +124,44 @@ TEST(DgcnnGoldenFile, AliasThatDiffersIsRefused) {
   changed.data<float>()[0] += 1;
   state["conv1.1.weight"] = changed;
   EXPECT_THROW(dgcnn::from_torch_state(state, model), Error);
+}
+
+// Three training steps of the reference's recipe from the same start, in float64:
+// torch SGD (momentum 0.9, weight decay 1e-4 on every parameter) at a new lr and on
+// a new batch each step, DGCNN's smoothed loss. The losses of every step and all
+// parameters and running statistics after the last must match (the one-step
+// goldens above cannot see the momentum buffers or statistics carried across steps).
+TEST(DgcnnGoldenTrajectory, ThreeSgdStepsEndWhereTheReferenceEnds) {
+  const io::TensorFile file = golden::read_golden("dgcnn_classifier_sgd.safetensors");
+  const auto& t = file.tensors;
+  auto model = small_classifier();
+  model->load_state(dgcnn::from_torch_state(golden::with_prefix(file, "state."), *model));
+  model->to(DType::F64);
+  model->train();
+  optim::SGDOptions o;
+  o.momentum = 0.9, o.weight_decay = 1e-4;
+  optim::SGD sgd(model->parameters(), o);
+  CrossEntropyOptions ce;
+  ce.label_smoothing = mp::torch_label_smoothing(0.2, 5);
+  const double lrs[] = {0.1, 0.06, 0.03};
+  for (int step = 0; step < 3; ++step) {
+    const std::string s = std::to_string(step);
+    sgd.set_lr(lrs[step]);
+    sgd.zero_grad();
+    mp::PointBatch batch;
+    batch.xyz = t.at("input." + s).to(DType::F64);
+    const Tensor loss = cross_entropy(model->forward(batch), t.at("target." + s), ce);
+    loss.backward();
+    sgd.step();
+    golden::expect_close(loss, t.at("loss." + s), 1e-10, "loss." + s);
+  }
+  const std::map<std::string, Tensor> after = dgcnn::from_torch_state(golden::with_prefix(file, "final."), *model);
+  const std::map<std::string, Tensor> ours = model->state();
+  ASSERT_EQ(ours.size(), after.size());
+  for (const auto& [name, v] : ours) {
+    if (v.dtype() == DType::I64)
+      EXPECT_EQ(v.to_vector<int64_t>(), after.at(name).to_vector<int64_t>()) << name;
+    else
+      golden::expect_close(v, after.at(name), 1e-10, "final." + name);
+  }
 }

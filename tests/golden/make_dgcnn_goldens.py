@@ -18,7 +18,10 @@ current features at every layer.
               on every edge (first graph: kNN of xyz), conv3 + conv4, conv5 (all
               width 8) -> conv6 emb 16 -> max over points, tiled, concat x1 x2 x3 ->
               conv7 16 -> conv8 12 -> conv9 4 classes (no bias); x (2, 32, 3), k = 6.
-All run one training-mode step (batch statistics). BatchNorm weights, biases and
+  classifier_sgd  the classifier trained three SGD steps with the reference's
+              optimiser settings, one batch each (a trajectory: momentum, weight
+              decay and the running statistics over several steps).
+The others run one training-mode step (batch statistics). BatchNorm weights, biases and
 running statistics are randomised, a third of the gammas negative, so the fused
 op's min branch is exercised. Weights and inputs are float32; the reference runs in
 float64 from those exact values.
@@ -32,10 +35,11 @@ Stored: input, target, state.<name> (the torch state_dict as it is: Conv weights
 (O, I, 1, 1), and the "convN.1.*" aliases of "bnN.*"), output, loss, grad.input,
 grad.<param>, state_after.<buffer>.
 
-    /work/venv/bin/python tests/golden/make_dgcnn_goldens.py
+    /work/venv/bin/python tests/golden/make_dgcnn_goldens.py [NAME...]   (default: all)
 """
 import json
 import os
+import sys
 
 import torch
 import torch.nn as nn
@@ -47,6 +51,7 @@ from golden_common import gradients_and_buffers
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
 EPS_SMOOTH = 0.2
 MARGIN = 5e-6  # relative to the largest magnitude of the compared quantity; float32 rounding is ~1e-7
+MARGIN_F64 = 1e-9  # for a golden compared in float64 only (float64 rounding is ~1e-16)
 
 
 class Margins:
@@ -235,10 +240,39 @@ def run(build, shape, classes, seed):
     return {k: v.contiguous() for k, v in t.items()}, M.worst
 
 
-def write(name, build, shape, classes, description, extra):
+SGD_LRS = (0.1, 0.06, 0.03)  # one per step, as a schedule would set them
+
+
+def run_sgd(build, shape, classes, seed):
+    """Three training steps of the reference's recipe (torch SGD, momentum 0.9, weight
+    decay 1e-4 on every parameter, cal_loss) on three batches: the trajectory."""
+    global M
+    M = Margins()
+    torch.manual_seed(seed)
+    gen = torch.Generator().manual_seed(seed)
+    model = build()
+    randomize(model, gen)
+    t = {f"state.{k}": v.detach().clone() for k, v in model.state_dict().items()}
+    model = model.double().train()
+    opt = torch.optim.SGD(model.parameters(), lr=SGD_LRS[0], momentum=0.9, weight_decay=1e-4)
+    for step, lr in enumerate(SGD_LRS):
+        x = torch.rand(shape, generator=gen) * 2 - 1
+        target = torch.randint(0, classes, (shape[0],), generator=gen, dtype=torch.int32)
+        for group in opt.param_groups:
+            group["lr"] = lr
+        opt.zero_grad()
+        loss = cal_loss(model(x.double()), target.long())
+        loss.backward()
+        opt.step()
+        t[f"input.{step}"], t[f"target.{step}"], t[f"loss.{step}"] = x, target, loss.detach()
+    t.update({f"final.{k}": v.detach().clone() for k, v in model.state_dict().items()})
+    return {k: v.contiguous() for k, v in t.items()}, M.worst
+
+
+def write(name, build, shape, classes, description, extra, run=run, margin_needed=MARGIN):
     for seed in range(100, 200):
         tensors, margin = run(build, shape, classes, seed)
-        if margin > MARGIN:
+        if margin > margin_needed:
             break
     else:
         raise SystemExit(f"{name}: no seed without near-ties")
@@ -246,21 +280,32 @@ def write(name, build, shape, classes, description, extra):
                 "margin": repr(margin), **{k: json.dumps(v) for k, v in extra.items()}}
     path = os.path.join(OUT, f"dgcnn_{name}.safetensors")
     save_file(tensors, path, metadata=metadata)
-    print(f"wrote {path}: seed {seed}, margin {margin:.2e}, loss {tensors['loss'].item():.9f}, "
+    print(f"wrote {path}: seed {seed}, margin {margin:.2e}, loss {tensors.get('loss', tensors.get('loss.0')).item():.9f}, "
           f"{os.path.getsize(path)} bytes")
+
+
+GOLDENS = {  # name -> write()'s arguments after the name
+    "edgeconv": (lambda: EdgeConvNet(5, 12, 8), (2, 48, 5), 0,
+                 "one EdgeConv layer (5 -> 12, k = 8), train mode; loss = sum(loss_weights * output)", {"k": 8}),
+    "classifier": (lambda: SmallDGCNN(8, 5), (4, 32, 3), 5,
+                   "DGCNN EdgeConv 16, 32, emb 64, head 32, 16, 5 classes, k = 8, train mode, cal_loss eps 0.2",
+                   {"k": 8, "edge": [16, 32], "emb_dims": 64, "head": [32, 16], "num_classes": 5,
+                    "label_smoothing_dgcnn": EPS_SMOOTH}),
+    "classifier_sgd": (lambda: SmallDGCNN(8, 5), (4, 32, 3), 5,
+                       "the classifier above trained three steps: torch SGD (momentum 0.9, weight decay 1e-4), "
+                       "lr 0.1, 0.06, 0.03, cal_loss eps 0.2, a new batch each step; final.<name> = the state after",
+                       {"k": 8, "lrs": list(SGD_LRS), "momentum": 0.9, "weight_decay": 1e-4}, run_sgd, MARGIN_F64),
+    "segmenter": (lambda: SmallDGCNNSeg(6, 4), (2, 32, 3), 0,
+                  "DGCNN_semseg, EdgeConv width 8, emb 16, head 16, 12, 4 classes, k = 6, train mode; "
+                  "loss = sum(loss_weights * output)",
+                  {"k": 6, "edge": 8, "emb_dims": 16, "head": [16, 12], "num_classes": 4}),
+}
 
 
 def main():
     os.makedirs(OUT, exist_ok=True)
-    write("edgeconv", lambda: EdgeConvNet(5, 12, 8), (2, 48, 5), 0,
-          "one EdgeConv layer (5 -> 12, k = 8), train mode; loss = sum(loss_weights * output)", {"k": 8})
-    write("classifier", lambda: SmallDGCNN(8, 5), (4, 32, 3), 5,
-          "DGCNN EdgeConv 16, 32, emb 64, head 32, 16, 5 classes, k = 8, train mode, cal_loss eps 0.2",
-          {"k": 8, "edge": [16, 32], "emb_dims": 64, "head": [32, 16], "num_classes": 5,
-           "label_smoothing_dgcnn": EPS_SMOOTH})
-    write("segmenter", lambda: SmallDGCNNSeg(6, 4), (2, 32, 3), 0,
-          "DGCNN_semseg, EdgeConv width 8, emb 16, head 16, 12, 4 classes, k = 6, train mode; "
-          "loss = sum(loss_weights * output)", {"k": 6, "edge": 8, "emb_dims": 16, "head": [16, 12], "num_classes": 4})
+    for name in sys.argv[1:] or GOLDENS:  # the names given, or all
+        write(name, *GOLDENS[name])
 
 
 if __name__ == "__main__":
