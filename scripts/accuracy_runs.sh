@@ -52,7 +52,10 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # meshcnn-coseg-vases / -aliens with seed 1, for the spread between runs.
 # pointnet2-seg-human-e100: PointNet++'s first 100 of its 251 step-decay epochs on
 # human_seg (lr 3e-5 by then, at its 1e-5 floor from epoch 140; ~1.5 h of one core
-# instead of 3.8).
+# instead of 3.8). The -so3 segmentations train with rotations uniform over SO(3)
+# (`--rotate so3`): human_seg's meshes share no orientation (a third of the test
+# meshes lie along z, no training mesh does), which MeshCNN's features do not see
+# but point networks do.
 job_spec() {
   case "$1" in
     meshcnn-shrec16)        echo "geograd shrec_16 shrec_16 1" ;;
@@ -79,6 +82,8 @@ job_spec() {
     pointnet2-seg-human)    echo "geograd pointnet2-seg human_seg 0" ;;
     dgcnn-seg-human)        echo "geograd dgcnn-seg human_seg 0" ;;
     pointnet2-seg-human-e100) echo "geograd pointnet2-seg human_seg 0 fp32 100" ;;
+    pointnet2-seg-human-so3-e100) echo "geograd pointnet2-seg human_seg 0 fp32 100 - --rotate so3" ;;
+    dgcnn-seg-human-so3)    echo "geograd dgcnn-seg human_seg 0 fp32 - - --rotate so3" ;;
     ref-pointnet-cls-shrec16)  echo "ref pointnet_ft shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16)     echo "ref dgcnn shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16-e60) echo "ref dgcnn shrec_16-cls-1024 0 60" ;;
@@ -89,7 +94,7 @@ job_spec() {
   esac
 }
 jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-human-seg-exact-noslide-bf16 meshcnn-coseg-vases-exact meshcnn-coseg-vases-s1 meshcnn-coseg-aliens meshcnn-coseg-aliens-exact meshcnn-coseg-aliens-s1
-pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human pointnet2-seg-human-e100
+pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human pointnet2-seg-human-e100 pointnet2-seg-human-so3-e100 dgcnn-seg-human-so3
 ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-dgcnn-cls-shrec16-e60-s1 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
 
 stop_args=()

@@ -226,7 +226,7 @@ TEST(PointAugment, EachStepDoesWhatTheRecipeSays) {
     return p;
   };
   PointAugment rot;
-  rot.rotate_up = true;
+  rot.rotation = Rotation::kUp;
   const std::vector<float> r = run(rot, 1);
   for (int i = 0; i < 50; ++i) {
     EXPECT_EQ(r[3 * i + 1], base[3 * i + 1]);  // y untouched
@@ -249,6 +249,33 @@ TEST(PointAugment, EachStepDoesWhatTheRecipeSays) {
   EXPECT_GT(worst, 0);
   EXPECT_LE(worst, 0.05 + 1e-6);
   EXPECT_EQ(run(jitter, 3), j);
+}
+
+TEST(PointAugment, So3RotationsAreProperAndUniform) {
+  PointAugment so3;
+  so3.rotation = Rotation::kSo3;
+  double z_mean = 0, z_sq = 0, x_mean = 0;
+  const int draws = 4000;
+  for (int d = 0; d < draws; ++d) {
+    // The unit axes as points: they come back as the columns of the rotation.
+    std::vector<float> axes = {1, 0, 0, 0, 1, 0, 0, 0, 1}, normals = axes;
+    Rng rng(100 + d);
+    augment_cloud(axes.data(), normals.data(), nullptr, 3, so3, rng);
+    EXPECT_EQ(axes, normals);  // normals turn with the points
+    const float* a = axes.data();
+    auto dot = [&](int i, int j) { return a[3 * i] * a[3 * j] + a[3 * i + 1] * a[3 * j + 1] + a[3 * i + 2] * a[3 * j + 2]; };
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) ASSERT_NEAR(dot(i, j), i == j ? 1 : 0, 1e-5);
+    const double det = a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) +
+                       a[2] * (a[3] * a[7] - a[4] * a[6]);
+    ASSERT_NEAR(det, 1, 1e-5);  // a rotation, not a reflection
+    z_mean += a[8] / draws, z_sq += a[8] * a[8] / draws, x_mean += a[6] / draws;
+  }
+  // Where the z axis lands is uniform on the sphere: each coordinate has mean 0 and
+  // mean square 1/3 (4000 draws: standard error ~0.01).
+  EXPECT_NEAR(z_mean, 0, 0.04);
+  EXPECT_NEAR(x_mean, 0, 0.04);
+  EXPECT_NEAR(z_sq, 1.0 / 3, 0.03);
 }
 
 TEST(PointBatch, AugmentationIsPerExampleAndShuffleKeepsLabelsWithTheirPoints) {

@@ -17,6 +17,26 @@ void rotate_y(float* p, int64_t n, double c, double s) {
   }
 }
 
+// p' = R p for a 3 x 3 row-major R.
+void rotate(float* p, int64_t n, const double* R) {
+  for (int64_t i = 0; i < n; ++i) {
+    const double x = p[3 * i], y = p[3 * i + 1], z = p[3 * i + 2];
+    for (int r = 0; r < 3; ++r) p[3 * i + r] = static_cast<float>(R[3 * r] * x + R[3 * r + 1] * y + R[3 * r + 2] * z);
+  }
+}
+
+// A rotation uniform over SO(3): the unit quaternion of three uniform draws
+// (Shoemake, Graphics Gems III).
+void uniform_rotation(Rng& rng, double* R) {
+  const double u1 = rng.uniform(), a = 6.283185307179586 * rng.uniform(), b = 6.283185307179586 * rng.uniform();
+  const double s1 = std::sqrt(1 - u1), s2 = std::sqrt(u1);
+  const double w = s2 * std::cos(b), x = s1 * std::sin(a), y = s1 * std::cos(a), z = s2 * std::sin(b);
+  const double m[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                       2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                       2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+  std::copy(m, m + 9, R);
+}
+
 template <class T>
 void permute_rows(T* data, int64_t width, const std::vector<int>& order) {
   std::vector<T> copy(data, data + width * static_cast<int64_t>(order.size()));
@@ -26,10 +46,15 @@ void permute_rows(T* data, int64_t width, const std::vector<int>& order) {
 }  // namespace
 
 void augment_cloud(float* xyz, float* normals, int32_t* labels, int64_t n, const PointAugment& a, Rng& rng) {
-  if (a.rotate_up) {
+  if (a.rotation == Rotation::kUp) {
     const double angle = rng.uniform() * 6.283185307179586;
     rotate_y(xyz, n, std::cos(angle), std::sin(angle));
     if (normals) rotate_y(normals, n, std::cos(angle), std::sin(angle));
+  } else if (a.rotation == Rotation::kSo3) {
+    double R[9];
+    uniform_rotation(rng, R);
+    rotate(xyz, n, R);
+    if (normals) rotate(normals, n, R);
   }
   if (a.scale_lo != 1 || a.scale_hi != 1) {
     double s[3];

@@ -24,6 +24,7 @@ struct PointTrainRequest {
   std::string out_path;  // MODEL.safetensors; empty = write nothing
   std::optional<int> epochs, batch_size, num_points, k;
   std::optional<double> lr;
+  std::optional<Rotation> rotation;  // replaces the recipe's rotation augmentation
   uint64_t seed = 0;
   std::string resume_path;        // a MODEL.last.safetensors to continue from
   std::optional<int> stop_after;  // end this run after that epoch of the schedule
