@@ -226,7 +226,7 @@ TEST(PointAugment, EachStepDoesWhatTheRecipeSays) {
     return p;
   };
   PointAugment rot;
-  rot.rotation = Rotation::kUp;
+  rot.rotation = Rotation::Up;
   const std::vector<float> r = run(rot, 1);
   for (int i = 0; i < 50; ++i) {
     EXPECT_EQ(r[3 * i + 1], base[3 * i + 1]);  // y untouched
@@ -253,7 +253,7 @@ TEST(PointAugment, EachStepDoesWhatTheRecipeSays) {
 
 TEST(PointAugment, So3RotationsAreProperAndUniform) {
   PointAugment so3;
-  so3.rotation = Rotation::kSo3;
+  so3.rotation = Rotation::So3;
   double z_mean = 0, z_sq = 0, x_mean = 0;
   const int draws = 4000;
   for (int d = 0; d < draws; ++d) {

@@ -27,7 +27,7 @@ TEST(PointPresets, AllSevenExistWithTheReferenceRecipes) {
   EXPECT_EQ(d.recipe.eta_min, 1e-3);
   EXPECT_EQ(d.recipe.batch_size, 32);
   EXPECT_EQ(d.recipe.label_smoothing, 0.2);
-  EXPECT_TRUE(d.recipe.augment.scale_per_axis && d.recipe.augment.shuffle && d.recipe.augment.rotation == Rotation::kNone);
+  EXPECT_TRUE(d.recipe.augment.scale_per_axis && d.recipe.augment.shuffle && d.recipe.augment.rotation == Rotation::None);
   EXPECT_EQ(d.recipe.augment.translate, 0.2);
   EXPECT_EQ(d.config.k, 20);
   const PointPreset& p = find_point_preset("pointnet-cls");
@@ -35,7 +35,7 @@ TEST(PointPresets, AllSevenExistWithTheReferenceRecipes) {
   EXPECT_EQ(p.recipe.gamma, 0.7);
   EXPECT_EQ(p.recipe.step_size, 20);
   EXPECT_EQ(p.recipe.lr_floor, 1e-5);
-  EXPECT_EQ(p.recipe.augment.rotation, Rotation::kUp);
+  EXPECT_EQ(p.recipe.augment.rotation, Rotation::Up);
   EXPECT_EQ(p.recipe.augment.jitter_sigma, 0.01);
   EXPECT_EQ(p.recipe.augment.jitter_clip, 0.05);
   const PointPreset& q = find_point_preset("pointnet2-msg-cls");
@@ -77,7 +77,7 @@ TEST(PointPresets, OverridesAreAppliedAndChecked) {
   r.epochs = 3, r.batch_size = 4, r.num_points = 64, r.k = 8, r.lr = 0.05;
   r.rotation = parse_rotation("so3");
   const PointPreset p = resolve_preset(r);
-  EXPECT_EQ(p.recipe.augment.rotation, Rotation::kSo3);
+  EXPECT_EQ(p.recipe.augment.rotation, Rotation::So3);
   EXPECT_EQ(p.recipe.augment.translate, 0.2);  // the rest of the augmentation stays
   EXPECT_THROW(parse_rotation("sideways"), Error);
   EXPECT_EQ(p.recipe.epochs, 3);

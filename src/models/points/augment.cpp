@@ -46,11 +46,11 @@ void permute_rows(T* data, int64_t width, const std::vector<int>& order) {
 }  // namespace
 
 void augment_cloud(float* xyz, float* normals, int32_t* labels, int64_t n, const PointAugment& a, Rng& rng) {
-  if (a.rotation == Rotation::kUp) {
+  if (a.rotation == Rotation::Up) {
     const double angle = rng.uniform() * 6.283185307179586;
     rotate_y(xyz, n, std::cos(angle), std::sin(angle));
     if (normals) rotate_y(normals, n, std::cos(angle), std::sin(angle));
-  } else if (a.rotation == Rotation::kSo3) {
+  } else if (a.rotation == Rotation::So3) {
     double R[9];
     uniform_rotation(rng, R);
     rotate(xyz, n, R);

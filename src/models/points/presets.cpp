@@ -71,7 +71,7 @@ PointPreset pointnet(const std::string& task) {
   r.lr_floor = 1e-5;
   r.epochs = task == "cls" ? 250 : 200;
   r.batch_size = 32;
-  r.augment.rotation = Rotation::kUp;
+  r.augment.rotation = Rotation::Up;
   r.augment.jitter_sigma = 0.01;
   r.augment.jitter_clip = 0.05;
   return p;
@@ -133,10 +133,10 @@ const std::vector<PointPreset>& point_presets() {
 }
 
 Rotation parse_rotation(const std::string& name) {
-  if (name == "none") return Rotation::kNone;
-  if (name == "up") return Rotation::kUp;
+  if (name == "none") return Rotation::None;
+  if (name == "up") return Rotation::Up;
   GEOGRAD_CHECK(name == "so3", "unknown rotation '", name, "' (none, up or so3)");
-  return Rotation::kSo3;
+  return Rotation::So3;
 }
 
 bool is_point_preset(const std::string& name) {

@@ -12,18 +12,18 @@ namespace geograd::models::points {
 
 // Per-cloud augmentation of the training split, drawn fresh every epoch, in
 // this order (the order of the references' providers):
-//   rotation:   kNone; kUp: about the up axis (y) by U[0, 2 pi); kSo3: uniform over all
+//   rotation:   None; Up: about the up axis (y) by U[0, 2 pi); So3: uniform over all
 //               rotations (for data without a common orientation, e.g. human_seg)
 //   scale:      U[scale_lo, scale_hi], one factor per axis (per_axis) or one per cloud
 //   translate:  U[-translate, translate] per axis
 //   jitter:     per point and axis N(0, jitter_sigma^2) clipped to +-jitter_clip
 //   shuffle:    random point order
 // Normals are rotated with the points; scaling and jitter leave them alone.
-enum class Rotation { kNone, kUp, kSo3 };
+enum class Rotation { None, Up, So3 };
 Rotation parse_rotation(const std::string& name);  // "none", "up", "so3"; throws otherwise
 
 struct PointAugment {
-  Rotation rotation = Rotation::kNone;
+  Rotation rotation = Rotation::None;
   double scale_lo = 1, scale_hi = 1;
   bool scale_per_axis = false;
   double translate = 0;
