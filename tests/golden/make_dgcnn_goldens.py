@@ -207,15 +207,21 @@ def randomize(model, gen):
                 m.num_batches_tracked.fill_(3)
 
 
-def run(build, shape, classes, seed):
-    """Draws weights and inputs from `seed`; returns the step's tensors and the worst margin."""
+def start(build, seed):
+    """A fresh margin record, the model with weights drawn from `seed`, its state as
+    state.<name>, and the generator for the inputs."""
     global M
     M = Margins()
     torch.manual_seed(seed)
     gen = torch.Generator().manual_seed(seed)
     model = build()
     randomize(model, gen)
-    initial = {f"state.{k}": v.detach().clone() for k, v in model.state_dict().items()}
+    return model, {f"state.{k}": v.detach().clone() for k, v in model.state_dict().items()}, gen
+
+
+def run(build, shape, classes, seed):
+    """Draws weights and inputs from `seed`; returns the step's tensors and the worst margin."""
+    model, initial, gen = start(build, seed)
     x = torch.rand(shape, generator=gen) * 2 - 1
     target = torch.randint(0, classes, (shape[0],), generator=gen, dtype=torch.int32) if classes else None
     model = model.double().train()
@@ -246,13 +252,7 @@ SGD_LRS = (0.1, 0.06, 0.03)  # one per step, as a schedule would set them
 def run_sgd(build, shape, classes, seed):
     """Three training steps of the reference's recipe (torch SGD, momentum 0.9, weight
     decay 1e-4 on every parameter, cal_loss) on three batches: the trajectory."""
-    global M
-    M = Margins()
-    torch.manual_seed(seed)
-    gen = torch.Generator().manual_seed(seed)
-    model = build()
-    randomize(model, gen)
-    t = {f"state.{k}": v.detach().clone() for k, v in model.state_dict().items()}
+    model, t, gen = start(build, seed)
     model = model.double().train()
     opt = torch.optim.SGD(model.parameters(), lr=SGD_LRS[0], momentum=0.9, weight_decay=1e-4)
     for step, lr in enumerate(SGD_LRS):
