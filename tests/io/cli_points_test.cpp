@@ -33,7 +33,7 @@ class CliPoints : public geograd::testing::CliFixture {
     geograd::testing::write_toy_dataset(dir.path() / "toy", 8, 4, 48);
     const std::string model = dir.file("toy.safetensors");
     const Outcome r = geograd("-q train --preset pointnet-cls --data '" + toy() + "' --out '" + model +
-                              "' --epochs 1 --batch 4 --points 32 --seed 3 --json");
+                              "' --epochs 1 --batch 4 --points 32 --seed 3 --rotate so3 --json");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["epochs"], 1);
@@ -208,6 +208,8 @@ TEST_F(CliPoints, BadInputGetsTheDocumentedExitCodes) {
   fails("train --preset dgcnn-cls --data '" + toy() + "'" + out + " --decay-epochs 2", 1, "--decay-epochs does not apply");
   fails("train --preset pointnet-cls --data '" + toy() + "'" + out + " --slide-verts 0.1", 1, "--slide-verts does not apply");
   fails("train --preset shrec_16 --data '" + toy() + "'" + out + " --flip-edges 1.5", 2, "usage error");
+  fails("train --preset shrec_16 --data '" + toy() + "'" + out + " --rotate so3", 1, "--rotate does not apply");
+  fails("train --preset pointnet-cls --data '" + toy() + "'" + out + " --rotate sideways", 2, "usage error");
   fails("train --preset nope --data '" + toy() + "'" + out, 1, "dgcnn-cls");
   fails("train --preset dgcnn-cls --data '" + toy() + "'" + out + " --points 32 --k 40", 1, "k = 40");
   fails("train --preset dgcnn-cls --data '" + toy() + "'" + out + " --points 0", 2, "usage error");
