@@ -77,6 +77,32 @@ TEST(EdgeFeatures, ExactIsScaleInvariantParityIsNot) {
   }
 }
 
+TEST(EdgeFeatures, RigidMotionsChangeNeitherMode) {
+  // A SHREC mesh, turned by 0.7 rad about (1, 2, 3) and moved: every feature of both
+  // modes is a function of lengths and angles, so none may change (what lets MeshCNN
+  // ignore the orientation of meshes such as human_seg's).
+  io::TriangleSoup s = io::read_mesh(std::string(GEOGRAD_REPO_DATA) + "/shrec_16_mini/alien/test/T124.obj");
+  FaceFilter kept = remove_non_manifolds(s.vertices, s.faces);
+  const EdgeMesh m = build_edge_mesh(s.source, s.vertices, kept.faces);
+  const double n = std::sqrt(14.0), u[3] = {1 / n, 2 / n, 3 / n}, c = std::cos(0.7), sn = std::sin(0.7);
+  double R[3][3];  // Rodrigues
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R[i][j] = (i == j ? c : 0) + (1 - c) * u[i] * u[j];
+  R[0][1] -= sn * u[2], R[0][2] += sn * u[1], R[1][0] += sn * u[2], R[1][2] -= sn * u[0], R[2][0] -= sn * u[1],
+      R[2][1] += sn * u[0];
+  std::vector<double> moved(s.vertices.size());
+  const double t[3] = {5, -3, 2};
+  for (size_t v = 0; v < moved.size(); v += 3)
+    for (int i = 0; i < 3; ++i)
+      moved[v + i] = R[i][0] * s.vertices[v] + R[i][1] * s.vertices[v + 1] + R[i][2] * s.vertices[v + 2] + t[i];
+  const EdgeMesh m2 = build_edge_mesh(s.source, moved, kept.faces);
+  for (FeatureMode mode : {FeatureMode::Parity, FeatureMode::Exact}) {
+    const std::vector<double> a = features(m, mode), b = features(m2, mode);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-6) << feature_mode_name(mode) << " " << i;
+  }
+}
+
 TEST(EdgeFeatures, ChannelsAreSortedPairs) {
   io::TriangleSoup s = io::read_mesh(mesh_fixture("tetrahedron.obj"));
   s.vertices[3 * 3 + 2] = 2.5;  // stretch the apex so faces differ
