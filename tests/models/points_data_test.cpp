@@ -91,6 +91,10 @@ TEST(PointData, ModelNetSplitListsDefineClassesLabelsAndFiles) {
   write_text((dir.path() / "modelnet10_test.txt").string(), "chair_0001\n");
   expect_io_error([&] { list_point_split(dir.path().string(), "test", "cls"); },
                   {"modelnet10_test.txt line 1", "'chair_0001' is not <class>_<id>"});
+  for (const char* f : {"modelnet40_shape_names.txt", "modelnet40_train.txt", "modelnet40_test.txt"})
+    write_text((dir.path() / f).string(), "bed\n");
+  expect_io_error([&] { list_point_split(dir.path().string(), "train", "cls"); },
+                  {"2 sets of split lists", "modelnet10_*", "modelnet40_*"});
 }
 
 TEST(PointData, ModelNetSubsetFollowsItsListsAndNamesTheMissingTestShape) {

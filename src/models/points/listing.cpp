@@ -37,8 +37,10 @@ std::vector<std::string> list_lines(const fs::path& path) {
 // ModelNet's own split, as PointNet++'s loaders read it: <prefix>_shape_names.txt
 // holds the classes in label order, <prefix>_{train,test}.txt one shape name
 // <class>_<id> per line, stored as <root>/<class>/<name>.txt. Returns the prefix
-// path (<root>/modelnet40_), or empty when the root has no such lists.
+// path (<root>/modelnet40_), or empty when the root has no such lists; two sets
+// (say modelnet10_ and modelnet40_) are an error, as the choice would be a guess.
 fs::path split_list_prefix(const fs::path& root) {
+  std::vector<fs::path> found;
   for (const auto& e : fs::directory_iterator(root)) {
     const std::string name = e.path().filename().string();
     const std::string tail = "_shape_names.txt";
@@ -46,9 +48,12 @@ fs::path split_list_prefix(const fs::path& root) {
       continue;
     const fs::path prefix = root / name.substr(0, name.size() - tail.size() + 1);
     if (fs::is_regular_file(prefix.string() + "train.txt") && fs::is_regular_file(prefix.string() + "test.txt"))
-      return prefix;
+      found.push_back(prefix);
   }
-  return {};
+  std::sort(found.begin(), found.end());
+  GEOGRAD_CHECK_AS(IoError, found.size() <= 1, root.string(), ": ", found.size(), " sets of split lists (",
+                   found[0].filename().string(), "*, ", found[1].filename().string(), "*); keep one");
+  return found.empty() ? fs::path() : found[0];
 }
 
 mesh::MeshDataset listed_split(const fs::path& root, const fs::path& prefix, const std::string& split) {
