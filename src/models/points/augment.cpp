@@ -7,16 +7,6 @@
 namespace geograd::models::points {
 
 namespace {
-// y-up rotation as PointNet's provider.rotate_point_cloud: p' = p R with
-// R = [[c, 0, s], [0, 1, 0], [-s, 0, c]].
-void rotate_y(float* p, int64_t n, double c, double s) {
-  for (int64_t i = 0; i < n; ++i) {
-    const double x = p[3 * i], z = p[3 * i + 2];
-    p[3 * i] = static_cast<float>(x * c - z * s);
-    p[3 * i + 2] = static_cast<float>(x * s + z * c);
-  }
-}
-
 // p' = R p for a 3 x 3 row-major R.
 void rotate(float* p, int64_t n, const double* R) {
   for (int64_t i = 0; i < n; ++i) {
@@ -46,13 +36,17 @@ void permute_rows(T* data, int64_t width, const std::vector<int>& order) {
 }  // namespace
 
 void augment_cloud(float* xyz, float* normals, int32_t* labels, int64_t n, const PointAugment& a, Rng& rng) {
-  if (a.rotation == Rotation::Up) {
-    const double angle = rng.uniform() * 6.283185307179586;
-    rotate_y(xyz, n, std::cos(angle), std::sin(angle));
-    if (normals) rotate_y(normals, n, std::cos(angle), std::sin(angle));
-  } else if (a.rotation == Rotation::So3) {
+  if (a.rotation != Rotation::None) {
     double R[9];
-    uniform_rotation(rng, R);
+    if (a.rotation == Rotation::Up) {
+      // About y, as PointNet's provider.rotate_point_cloud (p' = p R with
+      // R = [[c, 0, s], [0, 1, 0], [-s, 0, c]], the transpose of this one).
+      const double angle = rng.uniform() * 6.283185307179586, c = std::cos(angle), s = std::sin(angle);
+      const double up[9] = {c, 0, -s, 0, 1, 0, s, 0, c};
+      std::copy(up, up + 9, R);
+    } else {
+      uniform_rotation(rng, R);
+    }
     rotate(xyz, n, R);
     if (normals) rotate(normals, n, R);
   }
