@@ -85,7 +85,10 @@ class PointTask : public train::Task {
     std::vector<const PointExample*> examples;
     for (int64_t i : idx) examples.push_back(&train_[i]);
     const Batch batch = make_batch(examples, model_.config, &recipe_.augment, seed_, epoch, idx);
-    if (recipe_.bn_momentum_gamma != 1) set_bn_momentum(*model_.net, bn_momentum_at(recipe_, epoch - 1));
+    if (recipe_.bn_momentum_gamma != 1 && epoch != momentum_epoch_) {
+      set_bn_momentum(*model_.net, bn_momentum_at(recipe_, epoch - 1));
+      momentum_epoch_ = epoch;
+    }
     model_.net->train();
     const Tensor logits = model_.net->forward(batch.input);
     Tensor loss = cross_entropy(logits, batch.targets, ce_);
@@ -124,6 +127,7 @@ class PointTask : public train::Task {
   PointRecipe recipe_;
   uint64_t seed_;
   CrossEntropyOptions ce_;
+  int momentum_epoch_ = 0;  // the epoch whose BatchNorm momentum the layers hold (0: none set yet)
 };
 
 std::unique_ptr<optim::Optimizer> make_optimizer(const PointRecipe& r, std::vector<Tensor> params) {
