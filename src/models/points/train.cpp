@@ -171,7 +171,8 @@ train::TrainSummary train_points(const PointTrainRequest& req, const NetworkBuil
   cloud.k = model.config.k;
   cloud.seed = req.seed;
   cloud.need_normals = model.config.input_features == 3;
-  const std::vector<PointExample> train_set = load_split(train_list, model.config.task, cloud);
+  std::vector<PointExample> train_set = load_split(train_list, model.config.task, cloud);
+  for (PointExample& ex : train_set) ex.face_centroids = {}, ex.face_labels = {};  // only test clouds are scored per face
   const std::vector<PointExample> test_set = load_split(test_list, model.config.task, cloud);
 
   manual_seed(req.seed);
