@@ -60,6 +60,16 @@ TEST_F(CliMeshcnn, SegmentationEvalAgreesAcrossPrecisions) {
   EXPECT_NEAR(bf16["face_accuracy"].get<double>(), fp32["face_accuracy"].get<double>(), 0.03);
 }
 
+TEST_F(CliMeshcnn, EvalPerFileNamesEveryMesh) {
+  const Outcome r = run("eval --model '" + kData + "/models/human_seg.safetensors' --data '" + kData +
+                            "/human_seg_mini' --per-file",
+                        "--threads 2 --precision bf16");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* mesh : {"shrec__1.obj", "shrec__10.obj", "shrec__11.obj", "shrec__12.obj"})
+    EXPECT_TRUE(contains(r.out, std::string(mesh) + ": accuracy ")) << mesh << "\n" << r.out;
+  EXPECT_TRUE(contains(r.out, ", face accuracy ")) << r.out;
+}
+
 TEST_F(CliMeshcnn, SegmentWritesAColouredMesh) {
   const std::string out = dir.file("seg.ply");
   const nlohmann::json j = json_of("segment --model '" + kData + "/models/human_seg.safetensors' '" + kData +

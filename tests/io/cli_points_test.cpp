@@ -74,6 +74,23 @@ TEST_F(CliPoints, TrainThenClassifyAndEvalAClassifier) {
   const Outcome et = geograd("eval --model '" + model + "' --data '" + toy() + "' --split train");
   ASSERT_EQ(et.exit_code, 0) << et.err;
   EXPECT_TRUE(contains(et.out, "16 clouds") && contains(et.out, "mean class accuracy")) << et.out;
+
+  // --per-file: each cloud's true class (its folder) and prediction, adding up to the accuracy.
+  const Outcome pf = geograd("eval --model '" + model + "' --data '" + toy() + "' --per-file --json");
+  ASSERT_EQ(pf.exit_code, 0) << pf.err;
+  const nlohmann::json pj = nlohmann::json::parse(pf.out);
+  ASSERT_EQ(pj["files"].size(), 8u);
+  int right = 0;
+  for (const auto& f : pj["files"]) {
+    const std::string file = f["file"];
+    EXPECT_EQ(f["class"], std::filesystem::path(file).parent_path().parent_path().filename().string()) << file;
+    right += f["class"] == f["predicted"];
+  }
+  EXPECT_DOUBLE_EQ(right / 8.0, pj["accuracy"].get<double>());
+  const Outcome pt = geograd("eval --model '" + model + "' --data '" + toy() + "' --per-file");
+  ASSERT_EQ(pt.exit_code, 0) << pt.err;
+  EXPECT_TRUE(contains(pt.out, "per file:\n") && contains(pt.out, "disc_0.xyz: disc")) << pt.out;
+  EXPECT_FALSE(contains(e.out, "\"files\"")) << "without --per-file the JSON stays one summary";
 }
 
 TEST_F(CliPoints, StopAfterThenResumeFinishesTheSchedule) {
@@ -152,6 +169,18 @@ TEST_F(CliPoints, TrainThenSegmentAndEvalASegmenter) {
   EXPECT_LE(ej["face_accuracy"].get<double>(), 1.0);
   const Outcome text = geograd("eval --model '" + model + "' --data '" + kHuman + "'");
   EXPECT_TRUE(contains(text.out, "face accuracy ")) << text.out;
+
+  // Per file, each cloud's point and face accuracy; the split's are their means.
+  const Outcome pf = geograd("eval --model '" + model + "' --data '" + kHuman + "' --per-file --json");
+  ASSERT_EQ(pf.exit_code, 0) << pf.err;
+  const nlohmann::json pj = nlohmann::json::parse(pf.out);
+  ASSERT_EQ(pj["files"].size(), 4u);
+  double point = 0, face = 0;
+  for (const auto& f : pj["files"]) point += f["accuracy"].get<double>(), face += f["face_accuracy"].get<double>();
+  EXPECT_NEAR(point / 4, pj["accuracy"].get<double>(), 1e-12);
+  EXPECT_NEAR(face / 4, pj["face_accuracy"].get<double>(), 1e-12);
+  const Outcome pt = geograd("eval --model '" + model + "' --data '" + kHuman + "' --per-file");
+  EXPECT_TRUE(contains(pt.out, "shrec__1.obj: accuracy ") && contains(pt.out, ", face accuracy ")) << pt.out;
 }
 
 TEST_F(CliPoints, SampleWritesTheTrainingPointsForPeers) {

@@ -238,7 +238,18 @@ TEST(MeshCnnTraining, LearnsTheShippedSubset) {
     EXPECT_TRUE(std::filesystem::exists(p)) << p;
   MeshModel best = load_model(req.out_path);
   const MeshSplit test(mesh::list_classification(kShrec, "test"), best.net->config(), best.stats);
-  EXPECT_DOUBLE_EQ(evaluate(*best.net, test, 16).accuracy, s.best_accuracy);
+  const EvalResult r = evaluate(*best.net, test, 16);
+  EXPECT_DOUBLE_EQ(r.accuracy, s.best_accuracy);
+  // Per file: the truth of each mesh, and the predictions add up to the accuracy.
+  ASSERT_EQ(static_cast<int64_t>(r.files.size()), test.size());
+  int64_t right = 0;
+  for (int64_t i = 0; i < test.size(); ++i) {
+    EXPECT_EQ(r.files[i].path, test[i].path);
+    EXPECT_EQ(r.files[i].truth, test[i].label);
+    ASSERT_GE(r.files[i].predicted, 0);
+    right += r.files[i].predicted == r.files[i].truth;
+  }
+  EXPECT_DOUBLE_EQ(static_cast<double>(right) / static_cast<double>(test.size()), r.accuracy);
 }
 
 TEST(MeshCnnTraining, SegmentationLearnsTheShippedSubset) {
@@ -276,6 +287,13 @@ TEST(MeshCnnTraining, SegmentationLearnsTheShippedSubset) {
   const EvalResult r = evaluate(*best.net, test, 12);
   EXPECT_TRUE(r.has_soft);
   EXPECT_DOUBLE_EQ(r.accuracy, s.best_accuracy);
+  // The split's soft and face accuracies are the means of the meshes' own.
+  ASSERT_EQ(r.files.size(), 4u);
+  double soft = 0, face = 0;
+  for (const models::FileScore& f : r.files) soft += f.accuracy, face += f.face_accuracy;
+  EXPECT_NEAR(soft / 4, r.soft_accuracy, 1e-12);
+  EXPECT_NEAR(face / 4, r.face_accuracy, 1e-12);
+  EXPECT_NE(r.files[0].accuracy, r.files[1].accuracy);  // the meshes' own, not copies of the mean
 }
 
 TEST(MeshCnnTraining, DecayEpochsSplitTheSchedule) {

@@ -57,14 +57,21 @@ EvalResult evaluate(MeshNetwork& net, const MeshSplit& split, int batch_size) {
   const float* p = probs.data<float>();
   EvalResult r;
   r.meshes = split.size();
+  r.files.resize(r.meshes);
+  for (int64_t i = 0; i < r.meshes; ++i) r.files[i].path = split[i].path;
   if (c.task == TaskKind::Classification) {
     int64_t correct = 0;
-    for (int64_t i = 0; i < r.meshes; ++i)
-      correct += std::max_element(p + i * C, p + (i + 1) * C) - (p + i * C) == split[i].label;
+    for (int64_t i = 0; i < r.meshes; ++i) {
+      FileScore& f = r.files[i];
+      f.truth = split[i].label;
+      f.predicted = static_cast<int32_t>(std::max_element(p + i * C, p + (i + 1) * C) - (p + i * C));
+      correct += f.predicted == f.truth;
+    }
     r.accuracy = static_cast<double>(correct) / r.meshes;
     return r;
   }
   r.has_soft = true;
+  std::vector<double> hard_accuracy(r.meshes);
   for (int64_t i = 0; i < r.meshes; ++i) {
     const MeshExample& ex = split[i];
     const float* mp = p + i * c.ninput_edges * C;
@@ -77,19 +84,25 @@ EvalResult evaluate(MeshNetwork& net, const MeshSplit& split, int batch_size) {
       if (!ex.soft_labels.empty() && pred < ex.soft_columns)
         soft += ex.soft_labels[e * ex.soft_columns + pred] ? ex.edge_areas[e] : 0.0;
     }
+    hard_accuracy[i] = static_cast<double>(hard) / E;
     r.has_soft = r.has_soft && !ex.soft_labels.empty();
     r.soft_accuracy += soft;
-    r.edge_accuracy += static_cast<double>(hard) / E;
+    r.edge_accuracy += hard_accuracy[i];
     const std::vector<int32_t> fp = face_predictions(mp, C, ex.face_edges);
     const std::vector<int32_t> ft = face_truth(ex.edge_labels, ex.face_edges);
     int64_t fc = 0;
     for (size_t f = 0; f < fp.size(); ++f) fc += fp[f] == ft[f];
-    r.face_accuracy += static_cast<double>(fc) / std::max<size_t>(fp.size(), 1);
+    FileScore& file = r.files[i];
+    file.accuracy = soft;
+    file.face_accuracy = static_cast<double>(fc) / std::max<size_t>(fp.size(), 1);
+    r.face_accuracy += file.face_accuracy;
   }
   r.soft_accuracy /= r.meshes;
   r.edge_accuracy /= r.meshes;
   r.face_accuracy /= r.meshes;
   r.accuracy = r.has_soft ? r.soft_accuracy : r.edge_accuracy;
+  if (!r.has_soft)
+    for (int64_t i = 0; i < r.meshes; ++i) r.files[i].accuracy = hard_accuracy[i];
   return r;
 }
 

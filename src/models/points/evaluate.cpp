@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <functional>
+#include <numeric>
 
 #include "geograd/autograd/grad_mode.h"
 #include "geograd/core/error.h"
@@ -46,19 +48,12 @@ template std::vector<int32_t> nearest_labels(const std::vector<float>&, const st
 template std::vector<int32_t> nearest_labels(const std::vector<double>&, const std::vector<double>&, const int32_t*);
 
 namespace {
-// MeshCNN's hard face accuracy for clouds sampled from labelled meshes (see evaluate.h).
-double face_accuracy(const std::vector<PointExample>& examples, const std::vector<int32_t>& predicted,
-                     int64_t points_per_cloud) {
-  double sum = 0;
-  for (size_t i = 0; i < examples.size(); ++i) {
-    const PointExample& ex = examples[i];
-    const std::vector<int32_t> faces =
-        nearest_labels(ex.face_centroids, ex.xyz, predicted.data() + static_cast<int64_t>(i) * points_per_cloud);
-    int64_t right = 0;
-    for (size_t f = 0; f < faces.size(); ++f) right += faces[f] == ex.face_labels[f];
-    sum += static_cast<double>(right) / static_cast<double>(faces.size());
-  }
-  return sum / static_cast<double>(examples.size());
+// MeshCNN's hard face accuracy of one cloud sampled from a labelled mesh (see evaluate.h).
+double face_accuracy(const PointExample& ex, const int32_t* predicted) {
+  const std::vector<int32_t> faces = nearest_labels(ex.face_centroids, ex.xyz, predicted);
+  int64_t right = 0;
+  for (size_t f = 0; f < faces.size(); ++f) right += faces[f] == ex.face_labels[f];
+  return static_cast<double>(right) / static_cast<double>(faces.size());
 }
 }  // namespace
 
@@ -138,16 +133,28 @@ PointEvalResult evaluate(PointNetwork& net, const std::vector<PointExample>& exa
   }
   PointEvalResult r;
   r.clouds = static_cast<int64_t>(examples.size());
+  r.files.resize(r.clouds);
+  for (int64_t i = 0; i < r.clouds; ++i) r.files[i].path = examples[i].path;
   if (c.task == "seg") {
     const SegmentationMetrics m = segmentation_metrics(predicted, truth, r.clouds, c.num_classes);
     r.accuracy = m.accuracy, r.miou = m.miou;
     r.has_faces = std::all_of(examples.begin(), examples.end(), [](const PointExample& ex) {
       return !ex.face_labels.empty() && ex.face_centroids.size() == 3 * ex.face_labels.size();
     });
-    if (r.has_faces) r.face_accuracy = face_accuracy(examples, predicted, c.num_points);
+    const int64_t N = c.num_points;
+    for (int64_t i = 0; i < r.clouds; ++i) {
+      FileScore& f = r.files[i];
+      const int32_t* p = predicted.data() + i * N;
+      f.accuracy = static_cast<double>(std::inner_product(p, p + N, truth.begin() + i * N, int64_t{0}, std::plus<>(),
+                                                          std::equal_to<>())) /
+                   static_cast<double>(N);
+      if (r.has_faces) f.face_accuracy = face_accuracy(examples[i], p), r.face_accuracy += f.face_accuracy;
+    }
+    r.face_accuracy /= static_cast<double>(r.clouds);
   } else {
     const ClassificationMetrics m = classification_metrics(predicted, truth, c.num_classes);
     r.accuracy = m.accuracy, r.mean_class_accuracy = m.mean_class_accuracy;
+    for (int64_t i = 0; i < r.clouds; ++i) r.files[i].truth = truth[i], r.files[i].predicted = predicted[i];
   }
   return r;
 }

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "geograd/models/file_score.h"
 #include "geograd/models/meshcnn/data.h"
 #include "geograd/models/meshcnn/networks.h"
 
@@ -31,6 +32,9 @@ struct EvalResult {
   // segmentation only:
   double soft_accuracy = 0, edge_accuracy = 0, face_accuracy = 0;
   bool has_soft = false;  // false when the split has no soft labels: accuracy is then edge_accuracy
+  // One per mesh, in split order; a segmentation's accuracy is its soft (or, without
+  // soft labels, hard edge) accuracy: the split's metrics are their means.
+  std::vector<FileScore> files;
 };
 
 EvalResult evaluate(MeshNetwork& net, const MeshSplit& split, int batch_size);

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "geograd/models/file_score.h"
 #include "geograd/models/points/data.h"
 
 namespace geograd::models::points {
@@ -44,6 +45,9 @@ struct PointEvalResult {
   double miou = 0;                 // segmentation
   double face_accuracy = 0;        // segmentation of meshes
   bool has_faces = false;          // every cloud came from a labelled mesh
+  // One per cloud, in input order; a segmentation's accuracy is per point (clouds
+  // have the same size, so the split's accuracy is their mean, as face accuracy is).
+  std::vector<FileScore> files;
 };
 PointEvalResult evaluate(PointNetwork& net, const std::vector<PointExample>& examples, const PointModelConfig& config,
                          int batch_size);
