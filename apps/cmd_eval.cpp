@@ -46,11 +46,12 @@ void report_files(const std::vector<models::FileScore>& files, const std::vector
   out() << "per file:\n";
   for (const models::FileScore& f : files) {
     out() << "  " << f.path << ": ";
-    if (!seg)
-      out() << classes.at(f.truth) << (f.truth == f.predicted ? "" : ", predicted " + classes.at(f.predicted));
-    else
+    if (seg) {
       out() << "accuracy " << f.accuracy;
-    if (seg && f.face_accuracy >= 0) out() << ", face accuracy " << f.face_accuracy;
+      if (f.face_accuracy >= 0) out() << ", face accuracy " << f.face_accuracy;
+    } else {
+      out() << classes.at(f.truth) << (f.truth == f.predicted ? "" : ", predicted " + classes.at(f.predicted));
+    }
     out() << "\n";
   }
 }

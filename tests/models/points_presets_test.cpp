@@ -142,6 +142,7 @@ TEST(PointMetrics, MeanIouCountsAPartAbsentFromBothAsOne) {
   const SegmentationMetrics m = segmentation_metrics({0, 1, 1, 1, 2, 2, 0, 0}, {0, 0, 1, 1, 2, 2, 0, 0}, 2, 3);
   EXPECT_DOUBLE_EQ(m.accuracy, 7.0 / 8);
   EXPECT_DOUBLE_EQ(m.miou, ((0.5 + 2.0 / 3 + 1) / 3 + 1) / 2);
+  EXPECT_EQ(m.cloud_accuracy, (std::vector<double>{0.75, 1.0}));
 }
 
 namespace {

@@ -70,8 +70,8 @@ EvalResult evaluate(MeshNetwork& net, const MeshSplit& split, int batch_size) {
     r.accuracy = static_cast<double>(correct) / r.meshes;
     return r;
   }
-  r.has_soft = true;
-  std::vector<double> hard_accuracy(r.meshes);
+  r.has_soft = std::all_of(split.examples().begin(), split.examples().end(),
+                           [](const MeshExample& ex) { return !ex.soft_labels.empty(); });
   for (int64_t i = 0; i < r.meshes; ++i) {
     const MeshExample& ex = split[i];
     const float* mp = p + i * c.ninput_edges * C;
@@ -84,16 +84,15 @@ EvalResult evaluate(MeshNetwork& net, const MeshSplit& split, int batch_size) {
       if (!ex.soft_labels.empty() && pred < ex.soft_columns)
         soft += ex.soft_labels[e * ex.soft_columns + pred] ? ex.edge_areas[e] : 0.0;
     }
-    hard_accuracy[i] = static_cast<double>(hard) / E;
-    r.has_soft = r.has_soft && !ex.soft_labels.empty();
+    const double hard_accuracy = static_cast<double>(hard) / E;
     r.soft_accuracy += soft;
-    r.edge_accuracy += hard_accuracy[i];
+    r.edge_accuracy += hard_accuracy;
     const std::vector<int32_t> fp = face_predictions(mp, C, ex.face_edges);
     const std::vector<int32_t> ft = face_truth(ex.edge_labels, ex.face_edges);
     int64_t fc = 0;
     for (size_t f = 0; f < fp.size(); ++f) fc += fp[f] == ft[f];
     FileScore& file = r.files[i];
-    file.accuracy = soft;
+    file.accuracy = r.has_soft ? soft : hard_accuracy;
     file.face_accuracy = static_cast<double>(fc) / std::max<size_t>(fp.size(), 1);
     r.face_accuracy += file.face_accuracy;
   }
@@ -101,8 +100,6 @@ EvalResult evaluate(MeshNetwork& net, const MeshSplit& split, int batch_size) {
   r.edge_accuracy /= r.meshes;
   r.face_accuracy /= r.meshes;
   r.accuracy = r.has_soft ? r.soft_accuracy : r.edge_accuracy;
-  if (!r.has_soft)
-    for (int64_t i = 0; i < r.meshes; ++i) r.files[i].accuracy = hard_accuracy[i];
   return r;
 }
 

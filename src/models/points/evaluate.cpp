@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <functional>
-#include <numeric>
 
 #include "geograd/autograd/grad_mode.h"
 #include "geograd/core/error.h"
@@ -96,7 +94,9 @@ SegmentationMetrics segmentation_metrics(const std::vector<int32_t>& predicted, 
   SegmentationMetrics m;
   int64_t correct = 0;
   std::vector<int64_t> inter(num_classes), uni(num_classes);
+  m.cloud_accuracy.resize(clouds);
   for (int64_t s = 0; s < clouds; ++s) {
+    const int64_t correct_before = correct;
     std::fill(inter.begin(), inter.end(), 0);
     std::fill(uni.begin(), uni.end(), 0);
     for (int64_t i = s * n; i < (s + 1) * n; ++i) {
@@ -109,6 +109,7 @@ SegmentationMetrics segmentation_metrics(const std::vector<int32_t>& predicted, 
         ++uni[t], ++uni[p];
       }
     }
+    m.cloud_accuracy[s] = static_cast<double>(correct - correct_before) / static_cast<double>(n);
     double iou = 0;
     for (int c = 0; c < num_classes; ++c)
       iou += uni[c] == 0 ? 1.0 : static_cast<double>(inter[c]) / static_cast<double>(uni[c]);
@@ -141,14 +142,12 @@ PointEvalResult evaluate(PointNetwork& net, const std::vector<PointExample>& exa
     r.has_faces = std::all_of(examples.begin(), examples.end(), [](const PointExample& ex) {
       return !ex.face_labels.empty() && ex.face_centroids.size() == 3 * ex.face_labels.size();
     });
-    const int64_t N = c.num_points;
     for (int64_t i = 0; i < r.clouds; ++i) {
       FileScore& f = r.files[i];
-      const int32_t* p = predicted.data() + i * N;
-      f.accuracy = static_cast<double>(std::inner_product(p, p + N, truth.begin() + i * N, int64_t{0}, std::plus<>(),
-                                                          std::equal_to<>())) /
-                   static_cast<double>(N);
-      if (r.has_faces) f.face_accuracy = face_accuracy(examples[i], p), r.face_accuracy += f.face_accuracy;
+      f.accuracy = m.cloud_accuracy[i];
+      if (!r.has_faces) continue;
+      f.face_accuracy = face_accuracy(examples[i], predicted.data() + i * c.num_points);
+      r.face_accuracy += f.face_accuracy;
     }
     r.face_accuracy /= static_cast<double>(r.clouds);
   } else {

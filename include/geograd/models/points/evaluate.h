@@ -33,6 +33,7 @@ ClassificationMetrics classification_metrics(const std::vector<int32_t>& predict
 
 struct SegmentationMetrics {
   double accuracy = 0, miou = 0;
+  std::vector<double> cloud_accuracy;  // per cloud (their mean is `accuracy`: clouds have one size)
 };
 // predicted, truth: clouds x points labels, row-major.
 SegmentationMetrics segmentation_metrics(const std::vector<int32_t>& predicted, const std::vector<int32_t>& truth,
