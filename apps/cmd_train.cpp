@@ -20,7 +20,7 @@ struct Options {
   std::string feature_mode = "parity", pool_mode = "parity", rotate;
   int epochs = 0, decay_epochs = -1, batch = 0, num_aug = 0, resblocks = -1, stop_after = 0, points = 0, k = 0;
   double lr = 0, flip_edges = -1, slide_verts = -1;
-  bool scale_verts = false, json = false;
+  bool scale_verts = false, normals = false, json = false;
 };
 
 // Flags of the other family are refused rather than silently ignored.
@@ -30,7 +30,7 @@ void refuse(const CLI::App& sub, const std::vector<const char*>& flags, const st
 }
 
 train::TrainSummary train_mesh_model(const Options& o, const CLI::App& sub, bool quiet) {
-  refuse(sub, {"--points", "--k", "--rotate"}, o.req.preset, "MeshCNN");
+  refuse(sub, {"--points", "--k", "--rotate", "--normals"}, o.req.preset, "MeshCNN");
   models::meshcnn::TrainRequest req = o.req;
   if (o.epochs) req.epochs = o.epochs;
   if (o.decay_epochs >= 0) req.decay_epochs = o.decay_epochs;
@@ -62,6 +62,7 @@ train::TrainSummary train_point_model(const Options& o, const CLI::App& sub, boo
   if (o.points) req.num_points = o.points;
   if (o.k) req.k = o.k;
   if (!o.rotate.empty()) req.rotation = models::points::parse_rotation(o.rotate);
+  req.normals = o.normals;
   if (o.stop_after) req.stop_after = o.stop_after;
   req.seed = o.req.seed;
   req.resume_path = o.req.resume_path;
@@ -123,6 +124,9 @@ Command add_train_command(CLI::App& app, const Globals& globals) {
                   "Point models: rotation augmentation, replacing the preset's: none, up (about y) or so3 (any "
                   "rotation, for data without a common orientation)")
       ->check(CLI::IsMember({"none", "up", "so3"}));
+  sub->add_flag("--normals", opt->normals,
+                "Point models: each point's unit normal as three more input channels (a mesh's: the normal of the "
+                "face the point was sampled on; a cloud's: the file's, which then must have them)");
   sub->add_option("--num-aug", opt->num_aug, "Cached augmented variants per training mesh")->check(CLI::PositiveNumber);
   sub->add_option("--flip-edges", opt->flip_edges, "MeshCNN augmentation: fraction of edges flipped (default: the preset's)")
       ->check(CLI::Range(0.0, 1.0));

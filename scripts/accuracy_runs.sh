@@ -33,10 +33,10 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # states it, the same as its geograd twin's; DECAY: MeshCNN's --decay-epochs, the
 # default when absent or "-"; FLAGs: more `geograd train` options). The -e60 pairs
 # are DGCNN's recipe on a 60-epoch cosine schedule, both sides: the reference's 250
-# epochs take ~12 h of one core (-s1, -s2: our side with seeds 1 and 2, which also
-# sample other points, to show how much one run varies; ref-...-e60-s1: the
-# reference with seed 1 on the seed-0 points, its own run-to-run spread); the -e100 PointNet++ pair, the first 100 of
-# the 200 epochs on both sides (its step decay does not depend on the length: the
+# epochs take ~12 h of one core (-s1 .. -s4: our side with seeds 1 to 4, which also
+# sample other points, to show how much one run varies and pin down the mean;
+# ref-...-e60-s1: the reference with seed 1 on the seed-0 points, its own run-to-run
+# spread); the -e100 PointNet++ pair, the first 100 of the 200 epochs on both sides (its step decay does not depend on the length: the
 # reference's 200 take ~4 h of one core). The MeshCNN segmentation jobs train 100 + 100
 # epochs, a third of the reference's (and the presets') 100 + 500, except
 # meshcnn-human-seg-e600-bf16: the full schedule in bf16 (~5 h of one core instead
@@ -55,7 +55,8 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # instead of 3.8). The -so3 segmentations train with rotations uniform over SO(3)
 # (`--rotate so3`): human_seg's meshes share no orientation (a third of the test
 # meshes lie along z, no training mesh does), which MeshCNN's features do not see
-# but point networks do.
+# but point networks do. -so3-normals: the same with each point's surface normal as
+# three more input channels (`--normals`), as PointNet++'s part segmentation takes them.
 job_spec() {
   case "$1" in
     meshcnn-shrec16)        echo "geograd shrec_16 shrec_16 1" ;;
@@ -77,6 +78,8 @@ job_spec() {
     dgcnn-cls-shrec16-e60)  echo "geograd dgcnn-cls shrec_16 0 fp32 60" ;;
     dgcnn-cls-shrec16-e60-s1) echo "geograd dgcnn-cls shrec_16 1 fp32 60" ;;
     dgcnn-cls-shrec16-e60-s2) echo "geograd dgcnn-cls shrec_16 2 fp32 60" ;;
+    dgcnn-cls-shrec16-e60-s3) echo "geograd dgcnn-cls shrec_16 3 fp32 60" ;;
+    dgcnn-cls-shrec16-e60-s4) echo "geograd dgcnn-cls shrec_16 4 fp32 60" ;;
     pointnet2-cls-shrec16)  echo "geograd pointnet2-ssg-cls shrec_16 0" ;;
     pointnet2-cls-shrec16-e100) echo "geograd pointnet2-ssg-cls shrec_16 0 fp32 100" ;;
     pointnet2-seg-human)    echo "geograd pointnet2-seg human_seg 0" ;;
@@ -84,6 +87,7 @@ job_spec() {
     pointnet2-seg-human-e100) echo "geograd pointnet2-seg human_seg 0 fp32 100" ;;
     pointnet2-seg-human-so3-e100) echo "geograd pointnet2-seg human_seg 0 fp32 100 - --rotate so3" ;;
     dgcnn-seg-human-so3)    echo "geograd dgcnn-seg human_seg 0 fp32 - - --rotate so3" ;;
+    pointnet2-seg-human-so3-normals-e100) echo "geograd pointnet2-seg human_seg 0 fp32 100 - --rotate so3 --normals" ;;
     ref-pointnet-cls-shrec16)  echo "ref pointnet_ft shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16)     echo "ref dgcnn shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16-e60) echo "ref dgcnn shrec_16-cls-1024 0 60" ;;
@@ -94,7 +98,7 @@ job_spec() {
   esac
 }
 jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-human-seg-exact-noslide-bf16 meshcnn-coseg-vases-exact meshcnn-coseg-vases-s1 meshcnn-coseg-aliens meshcnn-coseg-aliens-exact meshcnn-coseg-aliens-s1
-pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human pointnet2-seg-human-e100 pointnet2-seg-human-so3-e100 dgcnn-seg-human-so3
+pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 dgcnn-cls-shrec16-e60-s3 dgcnn-cls-shrec16-e60-s4 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human pointnet2-seg-human-e100 pointnet2-seg-human-so3-e100 dgcnn-seg-human-so3 pointnet2-seg-human-so3-normals-e100
 ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-dgcnn-cls-shrec16-e60-s1 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
 
 stop_args=()

@@ -10,6 +10,7 @@
 #include "geograd/io/mesh_io.h"
 #include "geograd/io/safetensors.h"
 #include "geograd/models/points/data.h"
+#include "geograd/models/points/model_file.h"
 #include "io/cli_fixture.h"
 #include "models/points_test_data.h"
 
@@ -181,6 +182,47 @@ TEST_F(CliPoints, TrainThenSegmentAndEvalASegmenter) {
   EXPECT_NEAR(face / 4, pj["face_accuracy"].get<double>(), 1e-12);
   const Outcome pt = geograd("eval --model '" + model + "' --data '" + kHuman + "' --per-file");
   EXPECT_TRUE(contains(pt.out, "shrec__1.obj: accuracy ") && contains(pt.out, ", face accuracy ")) << pt.out;
+}
+
+TEST_F(CliPoints, NormalsBecomeThreeMoreInputChannels) {
+  const std::string model = dir.file("n.safetensors");
+  const Outcome t = geograd("-q train --preset pointnet2-seg --data '" + kHuman + "' --out '" + model +
+                            "' --epochs 1 --batch 4 --points 128 --normals");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_EQ(models::points::load_point_model(model).config.input_features, 3);
+  // A mesh gives each sampled point its face's normal; a cloud must bring its own.
+  const Outcome mesh = geograd("segment --model '" + model + "' '" + kHuman + "/test/shrec__1.obj' --out '" +
+                               dir.file("m.ply") + "'");
+  EXPECT_EQ(mesh.exit_code, 0) << mesh.err;
+  models::points::CloudOptions o;
+  o.num_points = 128;
+  const models::points::PointExample cloud = models::points::load_cloud(kHuman + "/test/shrec__10.obj", o);
+  geograd::testing::write_xyz(dir.file("bare.xyz"), cloud.xyz);
+  const Outcome bare = geograd("segment --model '" + model + "' '" + dir.file("bare.xyz") + "' --out '" +
+                               dir.file("b.ply") + "'");
+  EXPECT_EQ(bare.exit_code, 1);
+  EXPECT_TRUE(contains(bare.err, "bare.xyz: the model takes normals but the file has none")) << bare.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("b.ply")));
+  std::string with_normals;
+  for (size_t i = 0; i < cloud.xyz.size(); i += 3) {
+    for (size_t c = 0; c < 3; ++c) with_normals += std::to_string(cloud.xyz[i + c]) + " ";
+    for (size_t c = 0; c < 3; ++c) with_normals += std::to_string(cloud.normals[i + c]) + (c < 2 ? " " : "\n");
+  }
+  write_bytes(dir.file("oriented.xyz"), with_normals);
+  const Outcome oriented = geograd("segment --model '" + model + "' '" + dir.file("oriented.xyz") + "' --out '" +
+                                   dir.file("o.ply") + "'");
+  EXPECT_EQ(oriented.exit_code, 0) << oriented.err;
+
+  // Training on clouds without normals names the first such file; MeshCNN refuses the flag.
+  geograd::testing::write_toy_dataset(dir.path() / "toy", 4, 2, 32);
+  const Outcome toy_run = geograd("-q train --preset pointnet-cls --data '" + toy() + "' --out '" +
+                                  dir.file("t.safetensors") + "' --epochs 1 --points 32 --normals");
+  EXPECT_EQ(toy_run.exit_code, 1);
+  EXPECT_TRUE(contains(toy_run.err, ".xyz: the model takes normals but the file has none")) << toy_run.err;
+  const Outcome mesh_model = geograd("-q train --preset shrec_16 --data '" + kShrec + "' --out '" +
+                                     dir.file("s.safetensors") + "' --normals");
+  EXPECT_EQ(mesh_model.exit_code, 1);
+  EXPECT_TRUE(contains(mesh_model.err, "--normals does not apply")) << mesh_model.err;
 }
 
 TEST_F(CliPoints, SampleWritesTheTrainingPointsForPeers) {

@@ -76,7 +76,10 @@ TEST(PointPresets, OverridesAreAppliedAndChecked) {
   r.preset = "dgcnn-cls";
   r.epochs = 3, r.batch_size = 4, r.num_points = 64, r.k = 8, r.lr = 0.05;
   r.rotation = parse_rotation("so3");
+  EXPECT_EQ(resolve_preset(r).config.input_features, 0);
+  r.normals = true;
   const PointPreset p = resolve_preset(r);
+  EXPECT_EQ(p.config.input_features, 3);
   EXPECT_EQ(p.recipe.augment.rotation, Rotation::So3);
   EXPECT_EQ(p.recipe.augment.translate, 0.2);  // the rest of the augmentation stays
   EXPECT_THROW(parse_rotation("sideways"), Error);

@@ -35,6 +35,7 @@ PointPreset resolve_preset(const PointTrainRequest& req) {
   if (positive(req.num_points, "--points")) p.config.num_points = *req.num_points;
   if (positive(req.k, "--k")) p.config.k = *req.k;
   if (req.rotation) p.recipe.augment.rotation = *req.rotation;
+  if (req.normals) p.config.input_features = 3;
   if (req.lr) {
     GEOGRAD_CHECK(*req.lr > 0, "--lr must be positive, got ", *req.lr);
     p.recipe.lr = *req.lr;

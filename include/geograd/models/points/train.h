@@ -1,7 +1,7 @@
 #pragma once
 // Training a point model on a dataset folder (layouts in models/points/data.h):
 // the preset's network and recipe (epochs, batch, lr, points, k and seed
-// overridable), the recipe's optimiser and schedule, and the shared trainer
+// overridable, normals as input on request), the recipe's optimiser and schedule, and the shared trainer
 // (progress, metrics.jsonl, curves, best/last checkpoints, resume, stop_after).
 //   cls loss: cross-entropy with the recipe's label smoothing + auxiliary_loss()
 //   seg loss: per-point cross-entropy + auxiliary_loss()
@@ -25,6 +25,7 @@ struct PointTrainRequest {
   std::optional<int> epochs, batch_size, num_points, k;
   std::optional<double> lr;
   std::optional<Rotation> rotation;  // replaces the recipe's rotation augmentation
+  bool normals = false;              // each point's normal as three more input channels
   uint64_t seed = 0;
   std::string resume_path;        // a MODEL.last.safetensors to continue from
   std::optional<int> stop_after;  // end this run after that epoch of the schedule
@@ -38,7 +39,7 @@ PointPreset resolve_preset(const PointTrainRequest& request);
 // expressed as torch's label_smoothing (1 - e + e / C, e / C): e = eps C / (C - 1).
 double torch_label_smoothing(double dgcnn_eps, int num_classes);
 // The recipe's BatchNorm momentum in epoch `epoch` (0-based), set on every
-// BatchNorm before each batch when the recipe decays it.
+// BatchNorm at the start of each epoch when the recipe decays it.
 double bn_momentum_at(const PointRecipe& recipe, int epoch);
 
 train::TrainSummary train_points(const PointTrainRequest& request, const NetworkBuilder& build = make_point_network);
