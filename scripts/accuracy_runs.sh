@@ -36,8 +36,9 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # epochs take ~12 h of one core (-s1 .. -s4: our side with seeds 1 to 4, which also
 # sample other points, to show how much one run varies and pin down the mean;
 # ref-...-e60-s1: the reference with seed 1 on the seed-0 points, its own run-to-run
-# spread); the -e100 PointNet++ pair, the first 100 of the 200 epochs on both sides (its step decay does not depend on the length: the
-# reference's 200 take ~4 h of one core). The MeshCNN segmentation jobs train 100 + 100
+# spread); the -e100 PointNet++ pair, the first 100 of the 200 epochs on both
+# sides (its step decay does not depend on the length: the reference's 200 take
+# ~4 h of one core). The MeshCNN segmentation jobs train 100 + 100
 # epochs, a third of the reference's (and the presets') 100 + 500, except
 # meshcnn-human-seg-e600-bf16: the full schedule in bf16 (~5 h of one core instead
 # of ~10; its first 100 epochs, at the constant lr, follow the same schedule as

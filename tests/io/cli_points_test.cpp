@@ -203,12 +203,7 @@ TEST_F(CliPoints, NormalsBecomeThreeMoreInputChannels) {
   EXPECT_EQ(bare.exit_code, 1);
   EXPECT_TRUE(contains(bare.err, "bare.xyz: the model takes normals but the file has none")) << bare.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("b.ply")));
-  std::string with_normals;
-  for (size_t i = 0; i < cloud.xyz.size(); i += 3) {
-    for (size_t c = 0; c < 3; ++c) with_normals += std::to_string(cloud.xyz[i + c]) + " ";
-    for (size_t c = 0; c < 3; ++c) with_normals += std::to_string(cloud.normals[i + c]) + (c < 2 ? " " : "\n");
-  }
-  write_bytes(dir.file("oriented.xyz"), with_normals);
+  geograd::testing::write_xyz(dir.file("oriented.xyz"), cloud.xyz, cloud.normals);
   const Outcome oriented = geograd("segment --model '" + model + "' '" + dir.file("oriented.xyz") + "' --out '" +
                                    dir.file("o.ply") + "'");
   EXPECT_EQ(oriented.exit_code, 0) << oriented.err;

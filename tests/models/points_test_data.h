@@ -56,9 +56,14 @@ inline double max_abs_diff(const Tensor& a, const Tensor& b) {
   return d;
 }
 
-inline void write_xyz(const std::string& path, const std::vector<float>& xyz) {
+// "x y z" lines, or "x y z nx ny nz" when normals (N x 3 as xyz) are given.
+inline void write_xyz(const std::string& path, const std::vector<float>& xyz, const std::vector<float>& normals = {}) {
   std::ofstream out(path);
-  for (size_t i = 0; i + 2 < xyz.size(); i += 3) out << xyz[i] << " " << xyz[i + 1] << " " << xyz[i + 2] << "\n";
+  for (size_t i = 0; i + 2 < xyz.size(); i += 3) {
+    out << xyz[i] << " " << xyz[i + 1] << " " << xyz[i + 2];
+    if (!normals.empty()) out << " " << normals[i] << " " << normals[i + 1] << " " << normals[i + 2];
+    out << "\n";
+  }
 }
 
 // Class "disc": points in the xz-plane (y = 0); class "line": points on the y axis.

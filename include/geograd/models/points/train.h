@@ -1,8 +1,9 @@
 #pragma once
 // Training a point model on a dataset folder (layouts in models/points/data.h):
 // the preset's network and recipe (epochs, batch, lr, points, k and seed
-// overridable, normals as input on request), the recipe's optimiser and schedule, and the shared trainer
-// (progress, metrics.jsonl, curves, best/last checkpoints, resume, stop_after).
+// overridable, normals as input on request), the recipe's optimiser and
+// schedule, and the shared trainer (progress, metrics.jsonl, curves, best/last
+// checkpoints, resume, stop_after).
 //   cls loss: cross-entropy with the recipe's label smoothing + auxiliary_loss()
 //   seg loss: per-point cross-entropy + auxiliary_loss()
 // Test metrics per epoch: accuracy and mean_class_accuracy (cls), accuracy (per
