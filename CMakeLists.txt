@@ -22,7 +22,10 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   # consumer.add_subdirectory test builds geograd again in another directory).
   # Such objects keep the first tree's compile directory in their debug info;
   # source paths are absolute, so debuggers and sanitizers still find the code.
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_NOHASHDIR=1 ${CCACHE_PROGRAM})
+  # CCACHE_BASEDIR: paths inside the checkout hash as relative ones, so a second
+  # clone (a git worktree, CI's clean clone) reuses the first one's objects.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_NOHASHDIR=1 CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+                                  ${CCACHE_PROGRAM})
 endif()
 
 include(cmake/geograd_flags.cmake)
