@@ -1,41 +1,14 @@
-// geograd classify --model MODEL INPUT... [--json]: the class of each mesh (MeshCNN
-// models) or of each point cloud or mesh (point models), by the checkpoint's
-// architecture.
+// geograd classify --model MODEL INPUT... [--json]: the class of each input file
+// (a mesh, or for point models also a point cloud), with any model family's
+// classification checkpoint.
 #include <iomanip>
 #include <memory>
 #include <ostream>
 
 #include "cli.h"
-#include "geograd/models/meshcnn/inference.h"
-#include "geograd/models/points/inference.h"
+#include "geograd/models/family.h"
 
 namespace geograd::cli {
-
-namespace {
-struct Result {
-  std::string path;
-  int32_t label;
-  std::vector<float> probabilities;
-  std::vector<std::string> warnings;
-};
-
-std::vector<Result> run_classify(const std::string& model_path, const std::vector<std::string>& inputs,
-                                 std::vector<std::string>& class_names) {
-  std::vector<Result> out;
-  if (models::points::is_point_checkpoint(model_path)) {
-    models::points::PointModel model = models::points::load_point_model(model_path);
-    class_names = model.class_names;
-    for (auto& r : models::points::classify_files(model, models::points::collect_point_files(inputs)))
-      out.push_back({r.path, r.label, r.probabilities, r.warnings});
-    return out;
-  }
-  models::meshcnn::MeshModel model = models::meshcnn::load_model(model_path);
-  class_names = model.class_names;
-  for (auto& r : models::meshcnn::classify(model, models::meshcnn::collect_mesh_files(inputs)))
-    out.push_back({r.path, r.label, r.probabilities, r.warnings});
-  return out;
-}
-}  // namespace
 
 Command add_classify_command(CLI::App& app, const Globals& globals) {
   struct Options {
@@ -51,8 +24,9 @@ Command add_classify_command(CLI::App& app, const Globals& globals) {
   sub->add_option("--top", opt->top, "Classes listed per input in the text output")->check(CLI::PositiveNumber);
   sub->add_flag("--json", opt->json, "Print every class probability as JSON");
   return {sub, [opt, &globals] {
-            std::vector<std::string> class_names;
-            const std::vector<Result> results = run_classify(opt->model, opt->inputs, class_names);
+            const std::unique_ptr<models::Model> model = models::load_model(opt->model);
+            const std::vector<std::string>& class_names = model->class_names();
+            const std::vector<models::Classification> results = model->classify(opt->inputs);
             for (const auto& r : results) warn(globals, r.warnings);
             if (opt->json) {
               nlohmann::ordered_json arr = nlohmann::ordered_json::array();

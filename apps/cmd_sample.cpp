@@ -1,18 +1,18 @@
 // geograd sample --data DIR --points N --seed S --out FILE.safetensors [--task cls|seg] [--json]:
 // the point clouds a point-model training run would see (same listing, sampling,
 // seeds and normalisation), written as one safetensors file for the PyTorch peer
-// scripts (layout in models/points/sample_export.h).
+// scripts (layout in models/sample_export.h).
 #include <memory>
 #include <ostream>
 
 #include "cli.h"
-#include "geograd/models/points/sample_export.h"
+#include "geograd/models/sample_export.h"
 
 namespace geograd::cli {
 
 Command add_sample_command(CLI::App& app, const Globals& globals) {
   struct Options {
-    models::points::SampleRequest req;
+    models::SampleRequest req;
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -27,7 +27,7 @@ Command add_sample_command(CLI::App& app, const Globals& globals) {
       ->check(CLI::IsMember({"cls", "seg"}));
   sub->add_flag("--json", opt->json, "Print the counts as JSON");
   return {sub, [opt, &globals] {
-            const models::points::SampleSummary s = models::points::write_sampled_dataset(opt->req);
+            const models::SampleSummary s = models::write_sampled_dataset(opt->req);
             if (opt->json) {
               print_json({{"file", opt->req.out_path}, {"train", s.train}, {"test", s.test}, {"classes", s.classes},
                           {"points", opt->req.num_points}, {"seed", opt->req.seed}});

@@ -1,11 +1,11 @@
-// geograd segment --model MODEL INPUT --out OUT.ply [--json]: per-edge and
-// per-face labels of a mesh, a coloured PLY (faces coloured by label) and, beside
-// it, OUT.eseg with one label per edge in MeshCNN's edge order (label values as
-// in the training data's .eseg files). With a point model (by the checkpoint's
-// architecture) the input is a point cloud or mesh: OUT.ply is the mesh with its
-// faces coloured by label (and OUT.points.ply the points the model labelled), or
-// every point of the cloud coloured and carrying an int `label`
-// (models/points/inference.h: how labels reach the whole input).
+// geograd segment --model MODEL INPUT --out OUT.ply [--json]: the labels a
+// segmentation model gives an input, written where a person can look at them:
+//   a mesh         OUT.ply with its faces coloured by label; beside it OUT.eseg
+//                  when the model labels edges (MeshCNN: one label per edge in
+//                  MeshCNN's edge order, values as in the training data's .eseg
+//                  files), OUT.points.ply when it labelled points of the surface
+//                  (point models)
+//   a point cloud  OUT.ply with every point coloured and carrying an int `label`
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -13,53 +13,52 @@
 #include "cli.h"
 #include "geograd/io/atomic_file.h"
 #include "geograd/io/mesh_write.h"
-#include "geograd/models/meshcnn/inference.h"
-#include "geograd/models/points/inference.h"
+#include "geograd/models/family.h"
 
 namespace geograd::cli {
 
 namespace {
-void segment_points(const std::string& model_path, const std::string& input, const std::string& ply, bool json,
-                    const Globals& globals) {
-  models::points::PointModel model = models::points::load_point_model(model_path);
-  const models::points::CloudSegmentation s = models::points::segment_file(model, input);
-  warn(globals, s.warnings);
-  const std::vector<int32_t>& labels = s.is_mesh() ? s.face_labels : s.input_labels;
-  // A mesh: OUT.ply with its faces coloured, and the points the model labelled beside it.
-  const std::string points_ply = std::filesystem::path(ply).replace_extension(".points.ply").string();
-  if (s.is_mesh()) {
-    std::vector<io::Rgb> colors;
-    for (int32_t l : labels) colors.push_back(io::label_color(l));
-    io::write_colored_ply(ply, s.vertices, s.faces, colors);
-    io::write_labelled_points_ply(points_ply, s.points, s.labels);
-  } else {
-    io::write_labelled_points_ply(ply, s.input_points, labels);
-  }
-  const char* unit = s.is_mesh() ? "faces" : "points";
-  const size_t C = model.class_names.size();
-  std::vector<int64_t> count(C, 0);
-  for (int32_t l : labels) ++count[l];
-  if (json) {
-    nlohmann::ordered_json legend = nlohmann::ordered_json::array();
-    for (size_t c = 0; c < C; ++c)
-      legend.push_back({{"label", model.class_names[c]}, {"color", io::color_hex(io::label_color(c))}, {unit, count[c]}});
-    std::vector<std::string> names;
-    for (int32_t l : labels) names.push_back(model.class_names[l]);
-    nlohmann::ordered_json j = {{"file", input}, {"ply", ply}};
-    if (s.is_mesh()) j["points_ply"] = points_ply;
-    j["warnings"] = s.warnings;
-    j["model_points"] = s.labels.size();
-    j["legend"] = legend;
-    j[s.is_mesh() ? "face_labels" : "point_labels"] = names;
-    print_json(j);
-    return;
-  }
-  out() << input << ": " << labels.size() << " " << unit << " (the model saw " << s.labels.size()
-        << " points)\nlabel  colour   " << unit << "\n";
-  for (size_t c = 0; c < C; ++c)
-    out() << model.class_names[c] << "      " << io::color_hex(io::label_color(c)) << "  " << count[c] << "\n";
-  log(globals) << "wrote " << ply << (s.is_mesh() ? " and " + points_ply : std::string()) << "\n";
+
+std::vector<int64_t> counts(const std::vector<int32_t>& labels, size_t classes) {
+  std::vector<int64_t> c(classes, 0);
+  for (int32_t l : labels) ++c[l];
+  return c;
 }
+
+std::vector<std::string> names_of(const std::vector<int32_t>& labels, const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (int32_t l : labels) out.push_back(names[l]);
+  return out;
+}
+
+// The files segment writes: OUT.ply, and the side files the result has.
+struct Outputs {
+  std::string ply, eseg, points_ply;
+};
+
+Outputs write_outputs(const models::Segmentation& s, const std::vector<std::string>& class_names,
+                      const std::string& ply) {
+  Outputs o{ply, "", ""};
+  if (!s.is_mesh()) {
+    io::write_labelled_points_ply(ply, s.points, s.point_labels);
+    return o;
+  }
+  std::vector<io::Rgb> colors;
+  for (int32_t l : s.face_labels) colors.push_back(io::label_color(l));
+  io::write_colored_ply(ply, s.vertices, s.faces, colors);
+  if (!s.edge_labels.empty()) {
+    o.eseg = std::filesystem::path(ply).replace_extension(".eseg").string();
+    std::string lines;
+    for (int32_t l : s.edge_labels) lines += class_names[l] + "\n";
+    io::write_file_atomically(o.eseg, lines);
+  }
+  if (!s.model_points.empty()) {
+    o.points_ply = std::filesystem::path(ply).replace_extension(".points.ply").string();
+    io::write_labelled_points_ply(o.points_ply, s.model_points, s.model_labels);
+  }
+  return o;
+}
+
 }  // namespace
 
 Command add_segment_command(CLI::App& app, const Globals& globals) {
@@ -72,45 +71,52 @@ Command add_segment_command(CLI::App& app, const Globals& globals) {
   sub->add_option("--model", opt->model, "A segmentation checkpoint (.safetensors)")->required();
   sub->add_option("input", opt->input, "Mesh file (.obj .off .ply .stl), or a point cloud for point models")
       ->required();
-  sub->add_option("--out", opt->out, "Coloured mesh to write (.ply); labels go to the same name with .eseg")
+  sub->add_option("--out", opt->out,
+                  "Coloured mesh or cloud to write (.ply); edge labels go to the same name with .eseg")
       ->required();
   sub->add_flag("--json", opt->json, "Print labels, counts and the colour legend as JSON");
   return {sub, [opt, &globals] {
-            if (models::points::is_point_checkpoint(opt->model))
-              return segment_points(opt->model, opt->input, opt->out, opt->json, globals);
-            models::meshcnn::MeshModel model = models::meshcnn::load_model(opt->model);
-            const models::meshcnn::Segmentation s = models::meshcnn::segment(model, opt->input);
+            const std::unique_ptr<models::Model> model = models::load_model(opt->model);
+            const std::vector<std::string>& names = model->class_names();
+            const models::Segmentation s = model->segment(opt->input);
             warn(globals, s.warnings);
-            std::vector<io::Rgb> colors;
-            for (int32_t l : s.face_labels) colors.push_back(io::label_color(l));
-            io::write_colored_ply(opt->out, s.vertices, s.faces, colors);
-            const std::string eseg = std::filesystem::path(opt->out).replace_extension(".eseg").string();
-            std::string lines;
-            for (int32_t l : s.edge_labels) lines += model.class_names[l] + "\n";
-            io::write_file_atomically(eseg, lines);
-
-            const size_t C = model.class_names.size();
-            std::vector<int64_t> face_count(C, 0), edge_count(C, 0);
-            for (int32_t l : s.face_labels) ++face_count[l];
-            for (int32_t l : s.edge_labels) ++edge_count[l];
+            const Outputs files = write_outputs(s, names, opt->out);
+            const std::vector<int32_t>& labels = s.is_mesh() ? s.face_labels : s.point_labels;
+            const std::string unit = s.is_mesh() ? "faces" : "points";
+            const bool edges = !s.edge_labels.empty(), seen = !s.model_points.empty();
+            const std::vector<int64_t> count = counts(labels, names.size());
+            const std::vector<int64_t> edge_count = counts(s.edge_labels, names.size());
             if (opt->json) {
-              nlohmann::ordered_json legend = nlohmann::ordered_json::array();
-              for (size_t c = 0; c < C; ++c)
-                legend.push_back({{"label", model.class_names[c]}, {"color", io::color_hex(io::label_color(c))},
-                                  {"faces", face_count[c]}, {"edges", edge_count[c]}});
-              std::vector<std::string> edge_names, face_names;
-              for (int32_t l : s.edge_labels) edge_names.push_back(model.class_names[l]);
-              for (int32_t l : s.face_labels) face_names.push_back(model.class_names[l]);
-              print_json({{"file", opt->input}, {"ply", opt->out}, {"eseg", eseg}, {"warnings", s.warnings},
-                          {"legend", legend}, {"edge_labels", edge_names}, {"face_labels", face_names}});
+              nlohmann::ordered_json j = {{"file", opt->input}, {"ply", files.ply}};
+              if (edges) j["eseg"] = files.eseg;
+              if (!files.points_ply.empty()) j["points_ply"] = files.points_ply;
+              j["warnings"] = s.warnings;
+              if (seen) j["model_points"] = s.model_labels.size();
+              nlohmann::ordered_json& legend = j["legend"] = nlohmann::ordered_json::array();
+              for (size_t c = 0; c < names.size(); ++c) {
+                nlohmann::ordered_json e = {
+                    {"label", names[c]}, {"color", io::color_hex(io::label_color(c))}, {unit, count[c]}};
+                if (edges) e["edges"] = edge_count[c];
+                legend.push_back(std::move(e));
+              }
+              if (edges) j["edge_labels"] = names_of(s.edge_labels, names);
+              j[s.is_mesh() ? "face_labels" : "point_labels"] = names_of(labels, names);
+              print_json(j);
               return;
             }
-            out() << opt->input << ": " << s.faces.size() / 3 << " faces, " << s.edge_labels.size() << " edges\n";
-            out() << "label  colour   faces  edges\n";
-            for (size_t c = 0; c < C; ++c)
-              out() << model.class_names[c] << "      " << io::color_hex(io::label_color(c)) << "  " << face_count[c]
-                    << "  " << edge_count[c] << "\n";
-            log(globals) << "wrote " << opt->out << " and " << eseg << "\n";
+            out() << opt->input << ": " << labels.size() << " " << unit;
+            if (edges) out() << ", " << s.edge_labels.size() << " edges";
+            if (seen) out() << " (the model saw " << s.model_labels.size() << " points)";
+            out() << "\nlabel  colour   " << unit << (edges ? "  edges" : "") << "\n";
+            for (size_t c = 0; c < names.size(); ++c) {
+              out() << names[c] << "      " << io::color_hex(io::label_color(c)) << "  " << count[c];
+              if (edges) out() << "  " << edge_count[c];
+              out() << "\n";
+            }
+            std::string written = files.ply;
+            for (const std::string& f : {files.eseg, files.points_ply})
+              if (!f.empty()) written += " and " + f;
+            log(globals) << "wrote " << written << "\n";
           }};
 }
 

@@ -195,17 +195,17 @@ TEST(MeshCnnMetrics, FaceLabelsFromEdges) {
 }
 
 namespace {
-TrainRequest small_run(const std::string& out, int epochs) {
-  TrainRequest req;
+models::TrainRequest small_run(const std::string& out, int epochs) {
+  models::TrainRequest req;
   req.preset = "shrec_16";
   req.data_dir = kShrec;
   req.out_path = out;
   req.epochs = epochs;
-  req.ncf = {16, 32};
-  req.pool_res = {600, 450};
+  req.options["ncf"] = std::vector<int64_t>{16, 32};
+  req.options["pool-res"] = std::vector<int64_t>{600, 450};
   req.batch_size = 8;
   req.lr = 3e-3;
-  req.num_aug = 4;
+  req.options["num-aug"] = int64_t{4};
   req.seed = 7;
   req.quiet = true;
   return req;
@@ -227,7 +227,7 @@ TEST(MeshCnnTraining, LearnsTheShippedSubset) {
   // checkpoint reproduces its reported accuracy. (Full-size accuracy is measured
   // by scripts/, see docs/results.md.)
   std::filesystem::create_directories(kOut);
-  const TrainRequest req = small_run(kOut + "/mini.safetensors", 12);
+  const models::TrainRequest req = small_run(kOut + "/mini.safetensors", 12);
   const train::TrainSummary s = train_meshcnn(req);
   ASSERT_EQ(s.epochs.size(), 12u);
   EXPECT_LT(s.last().loss, 0.75 * s.epochs.front().loss);
@@ -258,19 +258,19 @@ TEST(MeshCnnTraining, SegmentationLearnsTheShippedSubset) {
   // falls, the checkpoint records what it is (the feature mode with statistics in
   // that mode), and evaluating the best checkpoint reproduces its accuracy.
   std::filesystem::create_directories(kOut);
-  TrainRequest req;
+  models::TrainRequest req;
   req.preset = "human_seg";
   req.data_dir = kHuman;
   req.out_path = kOut + "/unet.safetensors";
   req.epochs = 10;
   req.batch_size = 4;
   req.lr = 3e-3;
-  req.ncf = {8, 12, 20};
-  req.pool_res = {1800, 1350};
-  req.resblocks = 1;
-  req.num_aug = 2;
+  req.options["ncf"] = std::vector<int64_t>{8, 12, 20};
+  req.options["pool-res"] = std::vector<int64_t>{1800, 1350};
+  req.options["resblocks"] = int64_t{1};
+  req.options["num-aug"] = int64_t{2};
   req.seed = 3;
-  req.feature_mode = mesh::FeatureMode::Exact;
+  req.options["features"] = std::string("exact");
   req.quiet = true;
   const train::TrainSummary s = train_meshcnn(req);
   ASSERT_EQ(s.epochs.size(), 10u);
@@ -300,14 +300,14 @@ TEST(MeshCnnTraining, DecayEpochsSplitTheSchedule) {
   // The reference's 'lambda' policy with niter = epochs - decay: the lr holds for
   // niter - 1 epochs, then falls by 1 / (niter_decay + 1) per epoch to 0 in the last.
   std::filesystem::create_directories(kOut);
-  TrainRequest req = small_run(kOut + "/decay.safetensors", 5);
-  req.decay_epochs = 3;
+  models::TrainRequest req = small_run(kOut + "/decay.safetensors", 5);
+  req.options["decay-epochs"] = int64_t{3};
   const train::TrainSummary s = train_meshcnn(req);
   ASSERT_EQ(s.epochs.size(), 5u);
   const double lr = *req.lr;
   const double factor[] = {1.0, 0.75, 0.5, 0.25, 0.0};
   for (int e = 0; e < 5; ++e) EXPECT_DOUBLE_EQ(s.epochs[e].lr, factor[e] * lr) << "epoch " << e + 1;
-  req.decay_epochs = 5;
+  req.options["decay-epochs"] = int64_t{5};
   EXPECT_THROW(train_meshcnn(req), Error);
 }
 
@@ -315,28 +315,28 @@ TEST(MeshCnnTraining, AugmentationFlagsOverrideThePreset) {
   // With flips and slides off, every cached variant is the clean mesh: four
   // variants train exactly as one. With the preset's (0.2, 0.2) they differ.
   std::filesystem::create_directories(kOut);
-  TrainRequest one = small_run(kOut + "/aug_one.safetensors", 2);
-  one.num_aug = 1;
+  models::TrainRequest one = small_run(kOut + "/aug_one.safetensors", 2);
+  one.options["num-aug"] = int64_t{1};
   train_meshcnn(one);
-  TrainRequest off = small_run(kOut + "/aug_off.safetensors", 2);
-  off.flip_edges = 0.0;
-  off.slide_verts = 0.0;
+  models::TrainRequest off = small_run(kOut + "/aug_off.safetensors", 2);
+  off.options["flip-edges"] = 0.0;
+  off.options["slide-verts"] = 0.0;
   train_meshcnn(off);
-  TrainRequest preset = small_run(kOut + "/aug_preset.safetensors", 2);
+  models::TrainRequest preset = small_run(kOut + "/aug_preset.safetensors", 2);
   train_meshcnn(preset);
   EXPECT_TRUE(same_weights(one.out_path, off.out_path));
   EXPECT_FALSE(same_weights(one.out_path, preset.out_path));
-  off.slide_verts = 1.5;
+  off.options["slide-verts"] = 1.5;
   EXPECT_THROW(train_meshcnn(off), Error);
 }
 
 TEST(MeshCnnTraining, ResumeContinuesBitForBit) {
   std::filesystem::create_directories(kOut);
   train_meshcnn(small_run(kOut + "/straight.safetensors", 4));
-  TrainRequest first = small_run(kOut + "/halves.safetensors", 4);
+  models::TrainRequest first = small_run(kOut + "/halves.safetensors", 4);
   first.stop_after = 2;
   train_meshcnn(first);
-  TrainRequest second = small_run(kOut + "/halves.safetensors", 4);
+  models::TrainRequest second = small_run(kOut + "/halves.safetensors", 4);
   second.resume_path = train::last_checkpoint_path(second.out_path);
   const train::TrainSummary rest = train_meshcnn(second);
   ASSERT_EQ(rest.epochs.size(), 4u);  // the two resumed from the metrics file, then epochs 3 and 4

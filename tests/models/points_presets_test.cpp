@@ -62,7 +62,6 @@ TEST(PointPresets, AllSevenExistWithTheReferenceRecipes) {
   EXPECT_EQ(ds.recipe.augment.translate, 0);
   EXPECT_EQ(d.recipe.epochs, 250);
   for (const PointPreset& each : point_presets()) EXPECT_FALSE(each.reference.empty()) << each.name;
-  EXPECT_FALSE(is_point_preset("shrec_16"));
   try {
     find_point_preset("dgcnn");
     ADD_FAILURE();
@@ -72,12 +71,12 @@ TEST(PointPresets, AllSevenExistWithTheReferenceRecipes) {
 }
 
 TEST(PointPresets, OverridesAreAppliedAndChecked) {
-  PointTrainRequest r;
+  models::TrainRequest r;
   r.preset = "dgcnn-cls";
-  r.epochs = 3, r.batch_size = 4, r.num_points = 64, r.k = 8, r.lr = 0.05;
-  r.rotation = parse_rotation("so3");
+  r.epochs = 3, r.batch_size = 4, r.options["points"] = int64_t{64}, r.options["k"] = int64_t{8}, r.lr = 0.05;
+  r.options["rotate"] = std::string("so3");
   EXPECT_EQ(resolve_preset(r).config.input_features, 0);
-  r.normals = true;
+  r.options["normals"] = true;
   const PointPreset p = resolve_preset(r);
   EXPECT_EQ(p.config.input_features, 3);
   EXPECT_EQ(p.recipe.augment.rotation, Rotation::So3);
@@ -88,9 +87,9 @@ TEST(PointPresets, OverridesAreAppliedAndChecked) {
   EXPECT_EQ(p.config.num_points, 64);
   EXPECT_EQ(p.config.k, 8);
   EXPECT_EQ(p.recipe.lr, 0.05);
-  r.k = 100;
+  r.options["k"] = int64_t{100};
   EXPECT_THROW(resolve_preset(r), Error);
-  r.k = 8, r.epochs = 0;
+  r.options["k"] = int64_t{8}, r.epochs = 0;
   EXPECT_THROW(resolve_preset(r), Error);
 }
 

@@ -30,15 +30,15 @@ const NetworkBuilder kTiny = [](const PointModelConfig& c) -> std::unique_ptr<Po
   return std::make_unique<geograd::testing::TinyPointNetwork>(c);
 };
 
-PointTrainRequest toy_request(const ScratchDir& dir, const std::string& out) {
+models::TrainRequest toy_request(const ScratchDir& dir, const std::string& out) {
   geograd::testing::write_toy_dataset(dir.path() / "toy", 12, 6, 64);
-  PointTrainRequest r;
+  models::TrainRequest r;
   r.preset = "pointnet-cls";
   r.data_dir = (dir.path() / "toy").string();
   r.out_path = out.empty() ? "" : dir.file(out);
   r.epochs = 2;
   r.batch_size = 6;
-  r.num_points = 64;
+  r.options["points"] = int64_t{64};
   r.lr = 0.05;
   r.seed = 11;
   r.quiet = true;
@@ -46,14 +46,14 @@ PointTrainRequest toy_request(const ScratchDir& dir, const std::string& out) {
 }
 
 // The shipped 12-mesh human_seg subset in batches of 6, into dir/seg.safetensors.
-PointTrainRequest human_seg_mini_request(const ScratchDir& dir, const std::string& preset, int epochs, int points) {
-  PointTrainRequest r;
+models::TrainRequest human_seg_mini_request(const ScratchDir& dir, const std::string& preset, int epochs, int points) {
+  models::TrainRequest r;
   r.preset = preset;
   r.data_dir = std::string(GEOGRAD_REPO_DATA) + "/human_seg_mini";
   r.out_path = dir.file("seg.safetensors");
   r.epochs = epochs;
   r.batch_size = 6;
-  r.num_points = points;
+  r.options["points"] = int64_t{points};
   r.quiet = true;
   return r;
 }
@@ -68,7 +68,7 @@ int count_lines(const std::string& path) {
 
 TEST(PointTrain, TwoEpochsLearnASeparableToySet) {
   ScratchDir dir;
-  const PointTrainRequest req = toy_request(dir, "toy.safetensors");
+  const models::TrainRequest req = toy_request(dir, "toy.safetensors");
   // The untrained network, built as train_points builds it.
   PointModelConfig c = resolve_preset(req).config;
   c.num_classes = 2;
@@ -113,13 +113,13 @@ TEST(PointTrain, TwoEpochsLearnASeparableToySet) {
 
 TEST(PointTrain, ResumeContinuesExactlyWhereTheRunStopped) {
   ScratchDir dir;
-  PointTrainRequest full = toy_request(dir, "full.safetensors");
+  models::TrainRequest full = toy_request(dir, "full.safetensors");
   train_points(full, kTiny);
-  PointTrainRequest part = full;
+  models::TrainRequest part = full;
   part.out_path = dir.file("part.safetensors");
   part.stop_after = 1;
   EXPECT_EQ(train_points(part, kTiny).epochs.size(), 1u);
-  PointTrainRequest rest = part;
+  models::TrainRequest rest = part;
   rest.stop_after.reset();
   rest.resume_path = train::last_checkpoint_path(part.out_path);
   const train::TrainSummary s = train_points(rest, kTiny);
@@ -130,8 +130,8 @@ TEST(PointTrain, ResumeContinuesExactlyWhereTheRunStopped) {
   for (const auto& [name, t] : a.net->state())
     EXPECT_EQ(t.to_vector<float>(), b.net->state().at(name).to_vector<float>()) << name;
   // A checkpoint of another configuration is refused.
-  PointTrainRequest other = rest;
-  other.num_points = 32;
+  models::TrainRequest other = rest;
+  other.options["points"] = int64_t{32};
   EXPECT_THROW(train_points(other, kTiny), Error);
 }
 
@@ -146,7 +146,6 @@ TEST(PointModelFile, RoundTripKeepsWeightsConfigAndMetadata) {
   manual_seed(1);
   m.net = kTiny(m.config);
   save_point_model(dir.file("m.safetensors"), m, {{"epoch", "7"}});
-  EXPECT_TRUE(is_point_checkpoint(dir.file("m.safetensors")));
   const PointModel back = load_point_model(dir.file("m.safetensors"), nullptr, kTiny);
   EXPECT_EQ(to_json(back.config), to_json(m.config));
   EXPECT_EQ(back.class_names, m.class_names);
@@ -159,7 +158,6 @@ TEST(PointModelFile, RoundTripKeepsWeightsConfigAndMetadata) {
 
   // Not a point model: a MeshCNN checkpoint, or metadata that disagrees with itself.
   const std::string meshcnn = std::string(GEOGRAD_REPO_DATA) + "/models/shrec_16.safetensors";
-  EXPECT_FALSE(is_point_checkpoint(meshcnn));
   geograd::testing::expect_io_error([&] { load_point_model(meshcnn, nullptr, kTiny); }, {"shrec_16", "meshcnn"});
   PointModel wrong = std::move(m);
   wrong.class_names = {"only"};
@@ -170,7 +168,7 @@ TEST(PointModelFile, RoundTripKeepsWeightsConfigAndMetadata) {
 
 TEST(PointTrain, SegmentationRunsOnHumanSegMini) {
   ScratchDir dir;
-  const PointTrainRequest r = human_seg_mini_request(dir, "pointnet-seg", 1, 256);
+  const models::TrainRequest r = human_seg_mini_request(dir, "pointnet-seg", 1, 256);
   const train::TrainSummary s = train_points(r, kTiny);
   const auto& t = s.last().test;
   ASSERT_TRUE(t.count("miou") && t.count("accuracy"));
@@ -227,7 +225,7 @@ TEST(PointTrain, PointNet2SegmentationRecipeDecaysBatchNormMomentumAndXavierInit
   EXPECT_EQ(bn_momentum_at(find_point_preset("dgcnn-seg").recipe, 80), 0.1);
 
   ScratchDir dir;
-  const PointTrainRequest req = human_seg_mini_request(dir, "pointnet2-seg", 21, 64);
+  const models::TrainRequest req = human_seg_mini_request(dir, "pointnet2-seg", 21, 64);
   std::vector<double> momenta;
   std::map<std::string, Tensor> sa_state;
   const NetworkBuilder spy = [&](const PointModelConfig& c) -> std::unique_ptr<PointNetwork> {

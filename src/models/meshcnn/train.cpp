@@ -97,37 +97,62 @@ std::vector<std::string> paths_of(const mesh::MeshDataset& d) {
 }
 }  // namespace
 
-train::TrainSummary train_meshcnn(const TrainRequest& req) {
+const std::vector<models::OptionSpec>& train_options() {
+  using Spec = models::OptionSpec;
+  static const std::vector<Spec> specs = {
+      Spec::integer("decay-epochs",
+                    "MeshCNN: of the epochs, how many decay the lr linearly to 0 (the reference's niter_decay; "
+                    "default: half of --epochs, or the preset's)",
+                    0),
+      Spec::integer("num-aug", "MeshCNN: cached augmented variants per training mesh", 1),
+      Spec::real("flip-edges", "MeshCNN augmentation: fraction of edges flipped (default: the preset's)", 0, 1),
+      Spec::real("slide-verts", "MeshCNN augmentation: fraction of vertices slid along an edge (default: the preset's)",
+                 0, 1),
+      Spec::flag("scale-verts", "MeshCNN augmentation: scale each axis by N(1, 0.1)"),
+      Spec::integers("ncf", "MeshCNN: channels per level (default: the preset's)", 1),
+      Spec::integers("pool-res", "MeshCNN: edges after each pool (default: the preset's)", 1),
+      Spec::integer("resblocks", "MeshCNN: residual blocks per level (default: the preset's)", 0),
+      Spec::flag("fresh-augment", "MeshCNN: draw a new augmentation every epoch instead"),
+      Spec::text("features", "MeshCNN edge features: parity (as the reference) or exact", {"parity", "exact"}),
+      Spec::text("pool", "MeshCNN pooling rules: parity (as the reference) or exact", {"parity", "exact"}),
+      Spec::text("cache", "MeshCNN: where packed soft labels are unpacked (default: beside --out)"),
+  };
+  return specs;
+}
+
+train::TrainSummary train_meshcnn(const models::TrainRequest& req) {
   const Preset& preset = find_preset(req.preset);
   NetConfig net = preset.net;
-  net.feature_mode = req.feature_mode;
-  net.pool_mode = req.pool_mode;
-  if (!req.ncf.empty()) net.ncf = req.ncf;
-  if (!req.pool_res.empty()) net.pool_res = req.pool_res;
-  if (req.resblocks) net.resblocks = *req.resblocks;
+  net.feature_mode = mesh::parse_feature_mode(req.text("features").value_or("parity"));
+  net.pool_mode = req.text("pool").value_or("parity") == "exact" ? mesh::PoolMode::exact : mesh::PoolMode::parity;
+  if (const std::vector<int64_t> ncf = req.integers("ncf"); !ncf.empty()) net.ncf = ncf;
+  if (const std::vector<int64_t> res = req.integers("pool-res"); !res.empty()) net.pool_res = res;
+  if (const auto blocks = req.integer("resblocks")) net.resblocks = static_cast<int>(*blocks);
   if (net.norm == NormKind::Group)
     for (int64_t ch : net.ncf)
       GEOGRAD_CHECK(ch % net.num_groups == 0, "--ncf ", ch, " is not a multiple of the ", net.num_groups,
                     " groups of the group norm");
   TrainRecipe recipe = preset.recipe;
-  if (req.epochs || req.decay_epochs) {
+  const std::optional<int64_t> decay_epochs = req.integer("decay-epochs");
+  if (req.epochs || decay_epochs) {
     const int total = req.epochs.value_or(recipe.epochs());
     GEOGRAD_CHECK(total >= 1, "--epochs must be at least 1");
-    const int decay = req.decay_epochs.value_or(total / 2);
+    const int64_t decay = decay_epochs.value_or(total / 2);
     GEOGRAD_CHECK(decay >= 0 && decay < total, "--decay-epochs ", decay, " must be at least 0 and below the ", total,
                   " epochs of the schedule");
-    recipe.niter = total - decay;
-    recipe.niter_decay = decay;
+    recipe.niter = total - static_cast<int>(decay);
+    recipe.niter_decay = static_cast<int>(decay);
   }
   if (req.batch_size) recipe.batch_size = *req.batch_size;
   if (req.lr) recipe.lr = *req.lr;
-  if (req.num_aug) recipe.num_aug = *req.num_aug;
-  if (req.flip_edges) recipe.augment.flip_edges = *req.flip_edges;
-  if (req.slide_verts) recipe.augment.slide_verts = *req.slide_verts;
-  if (req.scale_verts) recipe.augment.scale_verts = *req.scale_verts;
+  if (const auto n = req.integer("num-aug")) recipe.num_aug = static_cast<int>(*n);
+  if (const auto p = req.real("flip-edges")) recipe.augment.flip_edges = *p;
+  if (const auto p = req.real("slide-verts")) recipe.augment.slide_verts = *p;
+  if (req.flag("scale-verts")) recipe.augment.scale_verts = true;
   for (const double p : {recipe.augment.flip_edges, recipe.augment.slide_verts})
     GEOGRAD_CHECK(p >= 0 && p <= 1, "augmentation fractions (--flip-edges, --slide-verts) lie in [0, 1], not ", p);
-  const std::string cache_dir = !req.cache_dir.empty() ? req.cache_dir
+  const bool fresh_augment = req.flag("fresh-augment");
+  const std::string cache_dir = req.text("cache")   ? *req.text("cache")
                                 : req.out_path.empty() ? std::filesystem::temp_directory_path().string()
                                                        : std::filesystem::absolute(req.out_path).parent_path().string();
 
@@ -167,11 +192,11 @@ train::TrainSummary train_meshcnn(const TrainRequest& req) {
     scheduler.set_epoch(std::stoll(epoch->second));
   }
 
-  MeshCnnTask task(model, train_split, test_split, recipe, req.seed, req.fresh_augment);
+  MeshCnnTask task(model, train_split, test_split, recipe, req.seed, fresh_augment);
   train::TrainerOptions opt;
   opt.epochs = recipe.epochs();
   if (req.stop_after) opt.stop_after = *req.stop_after;
-  if (!req.fresh_augment)
+  if (!fresh_augment)
     train_split.build_variants(recipe, req.seed, static_cast<int>(scheduler.epoch()) + 1, opt.last_epoch());
   opt.batch_size = recipe.batch_size;
   opt.seed = req.seed;

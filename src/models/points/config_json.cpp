@@ -1,13 +1,20 @@
 #include "geograd/models/points/config_json.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "geograd/core/error.h"
 
 namespace geograd::models::points {
 
+const std::vector<std::string>& point_architectures() {
+  static const std::vector<std::string> names = {"dgcnn", "pointnet", "pointnet2_ssg", "pointnet2_msg"};
+  return names;
+}
+
 bool is_point_architecture(const std::string& a) {
-  return a == "dgcnn" || a == "pointnet" || a == "pointnet2_ssg" || a == "pointnet2_msg";
+  const std::vector<std::string>& names = point_architectures();
+  return std::find(names.begin(), names.end(), a) != names.end();
 }
 
 std::string architecture_family(const std::string& a) {

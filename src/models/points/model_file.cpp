@@ -18,10 +18,6 @@ void save_point_model(const std::string& path, const PointModel& model, const st
   io::save_checkpoint(path, *model.net, info, optimizer_state);
 }
 
-bool is_point_checkpoint(const std::string& path) {
-  return is_point_architecture(io::read_checkpoint_info(path).architecture);
-}
-
 PointModel load_point_model(const std::string& path, std::map<std::string, Tensor>* optimizer_state,
                             const NetworkBuilder& build) {
   const io::CheckpointInfo info = io::read_checkpoint_info(path);

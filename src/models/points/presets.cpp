@@ -139,12 +139,6 @@ Rotation parse_rotation(const std::string& name) {
   return Rotation::So3;
 }
 
-bool is_point_preset(const std::string& name) {
-  for (const PointPreset& p : point_presets())
-    if (p.name == name) return true;
-  return false;
-}
-
 const PointPreset& find_point_preset(const std::string& name) {
   std::string known;
   for (const PointPreset& p : point_presets()) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "geograd/core/error.h"
 #include "geograd/core/random.h"
@@ -24,18 +25,35 @@ double torch_label_smoothing(double eps, int num_classes) {
   return eps * num_classes / (num_classes - 1.0);
 }
 
-PointPreset resolve_preset(const PointTrainRequest& req) {
+const std::vector<models::OptionSpec>& train_options() {
+  using Spec = models::OptionSpec;
+  static const std::vector<Spec> specs = {
+      Spec::integer("points", "Point models: points per cloud", 1),
+      Spec::integer("k", "Point models (DGCNN): neighbours per point, itself included", 1),
+      Spec::text("rotate",
+                 "Point models: rotation augmentation, replacing the preset's: none, up (about y) or so3 (any "
+                 "rotation, for data without a common orientation)",
+                 {"none", "up", "so3"}),
+      Spec::flag("normals",
+                 "Point models: each point's unit normal as three more input channels (a mesh's: the normal of the "
+                 "face the point was sampled on; a cloud's: the file's, which then must have them)"),
+  };
+  return specs;
+}
+
+PointPreset resolve_preset(const models::TrainRequest& req) {
   PointPreset p = find_point_preset(req.preset);
-  auto positive = [](const std::optional<int>& v, const char* flag) {
-    GEOGRAD_CHECK(!v || *v >= 1, flag, " must be at least 1, got ", *v);
+  auto positive = [](const std::optional<int64_t>& v, const char* flag) {
+    GEOGRAD_CHECK(!v || (*v >= 1 && *v <= std::numeric_limits<int>::max()), flag, " must be a positive int, got ",
+                  *v);
     return bool(v);
   };
   if (positive(req.epochs, "--epochs")) p.recipe.epochs = *req.epochs;
   if (positive(req.batch_size, "--batch")) p.recipe.batch_size = *req.batch_size;
-  if (positive(req.num_points, "--points")) p.config.num_points = *req.num_points;
-  if (positive(req.k, "--k")) p.config.k = *req.k;
-  if (req.rotation) p.recipe.augment.rotation = *req.rotation;
-  if (req.normals) p.config.input_features = 3;
+  if (const auto n = req.integer("points"); positive(n, "--points")) p.config.num_points = static_cast<int>(*n);
+  if (const auto k = req.integer("k"); positive(k, "--k")) p.config.k = static_cast<int>(*k);
+  if (const auto r = req.text("rotate")) p.recipe.augment.rotation = parse_rotation(*r);
+  if (req.flag("normals")) p.config.input_features = 3;
   if (req.lr) {
     GEOGRAD_CHECK(*req.lr > 0, "--lr must be positive, got ", *req.lr);
     p.recipe.lr = *req.lr;
@@ -153,7 +171,7 @@ optim::Schedule make_schedule(const PointRecipe& r) {
 
 }  // namespace
 
-train::TrainSummary train_points(const PointTrainRequest& req, const NetworkBuilder& build) {
+train::TrainSummary train_points(const models::TrainRequest& req, const NetworkBuilder& build) {
   const PointPreset preset = resolve_preset(req);
   PointModel model;
   model.config = preset.config;

@@ -1,6 +1,7 @@
 #pragma once
 // PointModelConfig as JSON text (what a checkpoint's "config" metadata holds).
 #include <string>
+#include <vector>
 
 #include "geograd/models/points/config.h"
 
@@ -13,6 +14,8 @@ PointModelConfig config_from_json(const std::string& json);
 // The model family of an architecture name: "dgcnn", "pointnet" or "pointnet2";
 // throws geograd::Error for a name no family has.
 std::string architecture_family(const std::string& architecture);
+// The architecture names a point-model checkpoint may hold.
+const std::vector<std::string>& point_architectures();
 bool is_point_architecture(const std::string& architecture);
 
 }  // namespace geograd::models::points

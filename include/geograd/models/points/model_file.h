@@ -30,7 +30,4 @@ void save_point_model(const std::string& path, const PointModel& model,
 PointModel load_point_model(const std::string& path, std::map<std::string, Tensor>* optimizer_state = nullptr,
                             const NetworkBuilder& build = make_point_network);
 
-// True when the file's metadata names a point architecture (reads the header only).
-bool is_point_checkpoint(const std::string& path);
-
 }  // namespace geograd::models::points

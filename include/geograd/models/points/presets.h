@@ -62,7 +62,6 @@ struct PointPreset {
 };
 
 const std::vector<PointPreset>& point_presets();
-bool is_point_preset(const std::string& name);
 // Throws geograd::Error listing the known names.
 const PointPreset& find_point_preset(const std::string& name);
 

@@ -10,31 +10,21 @@
 // point) and miou (seg); "accuracy" picks the best checkpoint.
 // A training batch of one cloud is skipped (BatchNorm needs two values per
 // channel; the references drop incomplete batches altogether).
-#include <optional>
 #include <string>
 
 #include "geograd/models/points/factory.h"
 #include "geograd/models/points/presets.h"
+#include "geograd/models/train_request.h"
 #include "geograd/train/trainer.h"
 
 namespace geograd::models::points {
 
-struct PointTrainRequest {
-  std::string preset;
-  std::string data_dir;
-  std::string out_path;  // MODEL.safetensors; empty = write nothing
-  std::optional<int> epochs, batch_size, num_points, k;
-  std::optional<double> lr;
-  std::optional<Rotation> rotation;  // replaces the recipe's rotation augmentation
-  bool normals = false;              // each point's normal as three more input channels
-  uint64_t seed = 0;
-  std::string resume_path;        // a MODEL.last.safetensors to continue from
-  std::optional<int> stop_after;  // end this run after that epoch of the schedule
-  bool quiet = false;
-};
+// The options of models::TrainRequest::options it reads (`geograd train`'s
+// point-model flags): points, k, rotate, normals.
+const std::vector<models::OptionSpec>& train_options();
 
 // The preset with the request's overrides applied (checked: positive values, k <= points).
-PointPreset resolve_preset(const PointTrainRequest& request);
+PointPreset resolve_preset(const models::TrainRequest& request);
 
 // DGCNN's smoothing (1 - eps on the true class, eps / (C - 1) on each other)
 // expressed as torch's label_smoothing (1 - e + e / C, e / C): e = eps C / (C - 1).
@@ -43,6 +33,7 @@ double torch_label_smoothing(double dgcnn_eps, int num_classes);
 // BatchNorm at the start of each epoch when the recipe decays it.
 double bn_momentum_at(const PointRecipe& recipe, int epoch);
 
-train::TrainSummary train_points(const PointTrainRequest& request, const NetworkBuilder& build = make_point_network);
+train::TrainSummary train_points(const models::TrainRequest& request,
+                                 const NetworkBuilder& build = make_point_network);
 
 }  // namespace geograd::models::points

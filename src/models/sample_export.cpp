@@ -1,4 +1,4 @@
-#include "geograd/models/points/sample_export.h"
+#include "geograd/models/sample_export.h"
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
@@ -7,17 +7,20 @@
 #include "geograd/io/safetensors.h"
 #include "geograd/models/points/data.h"
 
-namespace geograd::models::points {
+namespace geograd::models {
+
+using points::CloudOptions;
+using points::PointExample;
 
 SampleSummary write_sampled_dataset(const SampleRequest& req) {
   CloudOptions o;
   o.num_points = req.num_points;
   o.seed = req.seed;
-  const mesh::MeshDataset train_list = list_point_split(req.data_dir, "train", req.task);
-  const mesh::MeshDataset test_list = list_point_split(req.data_dir, "test", req.task);
+  const mesh::MeshDataset train_list = points::list_point_split(req.data_dir, "train", req.task);
+  const mesh::MeshDataset test_list = points::list_point_split(req.data_dir, "test", req.task);
   GEOGRAD_CHECK(!train_list.samples.empty() || !test_list.samples.empty(), req.data_dir, ": no files found");
-  std::vector<PointExample> all = load_split(train_list, req.task, o);
-  const std::vector<PointExample> test = load_split(test_list, req.task, o);
+  std::vector<PointExample> all = points::load_split(train_list, req.task, o);
+  const std::vector<PointExample> test = points::load_split(test_list, req.task, o);
   all.insert(all.end(), test.begin(), test.end());
   const int64_t S = static_cast<int64_t>(all.size()), N = req.num_points;
   const bool seg = req.task == "seg";
@@ -55,4 +58,4 @@ SampleSummary write_sampled_dataset(const SampleRequest& req) {
           static_cast<int64_t>(train_list.classes.size())};
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models
