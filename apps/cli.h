@@ -12,6 +12,7 @@
 #include <functional>
 #include <iosfwd>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,12 @@ enum ExitCode : int {
   kExitOk = 0,
   kExitFailure = 1,  // runtime failure: bad file, shape mismatch, ...
   kExitUsage = 2,    // bad command line
+};
+
+// A bad command line found after parsing (exit code 2, like CLI11's own errors).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Filled by the global flags before any command runs.
@@ -41,5 +48,26 @@ std::ostream& log(const Globals& globals);
 // Each as "geograd: warning: <w>" on the log (what reading an input repaired).
 void warn(const Globals& globals, const std::vector<std::string>& warnings);
 void print_json(const nlohmann::ordered_json& j);
+// Text from files (class names, metadata) as one printable line: newlines and
+// tabs as C escapes, other control characters as '?'.
+std::string printable(const std::string& s);
+// Flushes stdout; throws geograd::IoError when the results could not be
+// written (a full disk, a closed pipe): a command is done only once they are out.
+void finish_output();
+
+// Numbers a flag accepts: finite, in [min, max] (either side may be open:
+// +-infinity), with a message that says so.
+CLI::Validator number_in(double min, double max);
+CLI::Validator positive_number();
+// An output file name: it must end in `extension` (any case), so that a file
+// is never written in a format its name does not say. A device or FIFO
+// (/dev/null) passes only with `devices` (commands that write one file; those
+// writing files beside it would write them into /dev).
+CLI::Validator output_named(const std::string& extension, bool devices = false);
+// Throws UsageError when `output` is one of `inputs` (the same file, by any
+// path), which writing it would destroy.
+void check_not_input(const std::string& output, const std::vector<std::string>& inputs);
+// A seed: a decimal whole number from 0 to 2^64 - 1 (no sign, no wrap-around).
+CLI::Validator seed_value();
 
 }  // namespace geograd::cli

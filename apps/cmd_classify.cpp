@@ -2,6 +2,7 @@
 // (a mesh, or for point models also a point cloud), with any model family's
 // classification checkpoint.
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <ostream>
 
@@ -21,7 +22,7 @@ Command add_classify_command(CLI::App& app, const Globals& globals) {
   CLI::App* sub = app.add_subcommand("classify", "Classify meshes or point clouds with a trained model");
   sub->add_option("--model", opt->model, "A classification checkpoint (.safetensors)")->required();
   sub->add_option("inputs", opt->inputs, "Mesh or point-cloud files, or directories of them")->required();
-  sub->add_option("--top", opt->top, "Classes listed per input in the text output")->check(CLI::PositiveNumber);
+  sub->add_option("--top", opt->top, "Classes listed per input in the text output")->check(number_in(1, std::numeric_limits<double>::infinity()));
   sub->add_flag("--json", opt->json, "Print every class probability as JSON");
   return {sub, [opt, &globals] {
             const std::unique_ptr<models::Model> model = models::load_model(opt->model);
@@ -44,9 +45,9 @@ Command add_classify_command(CLI::App& app, const Globals& globals) {
               for (size_t c = 0; c < order.size(); ++c) order[c] = c;
               std::sort(order.begin(), order.end(),
                         [&](size_t a, size_t b) { return r.probabilities[a] > r.probabilities[b]; });
-              out() << r.path << ": " << class_names[r.label];
+              out() << printable(r.path) << ": " << printable(class_names[r.label]);
               for (size_t k = 0; k < std::min<size_t>(opt->top, order.size()); ++k)
-                out() << (k ? ", " : "  (") << class_names[order[k]] << " " << std::fixed << std::setprecision(3)
+                out() << (k ? ", " : "  (") << printable(class_names[order[k]]) << " " << std::fixed << std::setprecision(3)
                       << r.probabilities[order[k]];
               out() << ")\n" << std::defaultfloat;
             }

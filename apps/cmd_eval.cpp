@@ -4,6 +4,7 @@
 // `accuracy`, hard edge and face accuracy; point models: accuracy and mean-class
 // accuracy, or per-point accuracy and mean IoU). --per-file adds each file's
 // result (true and predicted class, or the file's accuracy), under "files" in JSON.
+#include <limits>
 #include <memory>
 #include <ostream>
 
@@ -33,12 +34,13 @@ void report_files(const std::vector<models::FileScore>& files, const std::vector
   }
   out() << "per file:\n";
   for (const models::FileScore& f : files) {
-    out() << "  " << f.path << ": ";
+    out() << "  " << printable(f.path) << ": ";
     if (seg) {
       out() << "accuracy " << f.accuracy;
       if (f.face_accuracy >= 0) out() << ", face accuracy " << f.face_accuracy;
     } else {
-      out() << classes.at(f.truth) << (f.truth == f.predicted ? "" : ", predicted " + classes.at(f.predicted));
+      out() << printable(classes.at(f.truth))
+            << (f.truth == f.predicted ? "" : ", predicted " + printable(classes.at(f.predicted)));
     }
     out() << "\n";
   }
@@ -59,7 +61,7 @@ Command add_eval_command(CLI::App& app, const Globals& globals) {
       ->required()
       ->check(CLI::ExistingDirectory);
   sub->add_option("--split", opt->req.split, "Which split")->check(CLI::IsMember({"train", "test"}));
-  sub->add_option("--batch", opt->req.batch_size, "Meshes or clouds per batch")->check(CLI::PositiveNumber);
+  sub->add_option("--batch", opt->req.batch_size, "Meshes or clouds per batch")->check(number_in(1, std::numeric_limits<double>::infinity()));
   sub->add_option("--cache", opt->req.cache_dir, "Where packed soft labels are unpacked (default: the system temp dir)");
   sub->add_flag("--per-file", opt->per_file, "Also give each file's result");
   sub->add_flag("--json", opt->json, "Print the result as JSON");

@@ -25,22 +25,6 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-// Metadata may hold newlines and tabs; the text listing keeps one line per key
-// (C-style escapes, so a backslash is doubled).
-std::string escape_control(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      case '\\': out += "\\\\"; break;
-      default: out += static_cast<unsigned char>(c) < 0x20 ? '?' : c;
-    }
-  }
-  return out;
-}
-
 std::string pad(std::string s, size_t width) {
   if (s.size() < width) s.resize(width, ' ');
   return s;
@@ -72,7 +56,7 @@ void info_safetensors(const std::string& path, bool as_json) {
     o << "  " << pad(name, name_w) << "  " << pad(io::safetensors_dtype_name(e.dtype), dtype_w) << "  "
       << e.shape.str() << "\n";
   if (!h.metadata.empty()) o << "metadata:\n";
-  for (const auto& [key, value] : h.metadata) o << "  " << key << ": " << escape_control(value) << "\n";
+  for (const auto& [key, value] : h.metadata) o << "  " << key << ": " << printable(value) << "\n";
 }
 
 void info_mesh(const std::string& path, bool as_json) {

@@ -2,6 +2,7 @@
 // the point clouds a point-model training run would see (same listing, sampling,
 // seeds and normalisation), written as one safetensors file for the PyTorch peer
 // scripts (layout in models/sample_export.h).
+#include <limits>
 #include <memory>
 #include <ostream>
 
@@ -20,9 +21,9 @@ Command add_sample_command(CLI::App& app, const Globals& globals) {
   sub->add_option("--data", opt->req.data_dir, "Dataset root (as for `train` with a point-model preset)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  sub->add_option("--out", opt->req.out_path, "File to write (.safetensors)")->required();
-  sub->add_option("--points", opt->req.num_points, "Points per cloud")->check(CLI::PositiveNumber);
-  sub->add_option("--seed", opt->req.seed, "Sampling seed (as `train --seed`)");
+  sub->add_option("--out", opt->req.out_path, "File to write (.safetensors)")->required()->check(output_named(".safetensors", true));
+  sub->add_option("--points", opt->req.num_points, "Points per cloud")->check(number_in(1, std::numeric_limits<double>::infinity()));
+  sub->add_option("--seed", opt->req.seed, "Sampling seed (as `train --seed`)")->check(seed_value());
   sub->add_option("--task", opt->req.task, "cls: <class>/ folders; seg: MeshCNN segmentation layout")
       ->check(CLI::IsMember({"cls", "seg"}));
   sub->add_flag("--json", opt->json, "Print the counts as JSON");

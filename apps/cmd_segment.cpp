@@ -31,32 +31,42 @@ std::vector<std::string> names_of(const std::vector<int32_t>& labels, const std:
   return out;
 }
 
-// The files segment writes: OUT.ply, and the side files the result has.
+// The files segment writes: OUT.ply, and beside it the side files the result has.
 struct Outputs {
   std::string ply, eseg, points_ply;
 };
 
-Outputs write_outputs(const models::Segmentation& s, const std::vector<std::string>& class_names,
-                      const std::string& ply) {
-  Outputs o{ply, "", ""};
+Outputs output_names(const std::string& ply) {
+  const std::filesystem::path p(ply);
+  return {ply, std::filesystem::path(p).replace_extension(".eseg").string(),
+          std::filesystem::path(p).replace_extension(".points.ply").string()};
+}
+
+// Writes the result's files together (all or none) and returns their names
+// ("" for a side file this result has none of).
+Outputs write_outputs(const models::Segmentation& s, const std::vector<std::string>& class_names, Outputs names) {
+  io::StagedFiles files;
   if (!s.is_mesh()) {
-    io::write_labelled_points_ply(ply, s.points, s.point_labels);
-    return o;
+    files.add(names.ply, [&](std::ostream& o) { io::write_labelled_points_ply(o, s.points, s.point_labels); });
+    files.commit();
+    return {names.ply, "", ""};
   }
   std::vector<io::Rgb> colors;
   for (int32_t l : s.face_labels) colors.push_back(io::label_color(l));
-  io::write_colored_ply(ply, s.vertices, s.faces, colors);
-  if (!s.edge_labels.empty()) {
-    o.eseg = std::filesystem::path(ply).replace_extension(".eseg").string();
-    std::string lines;
-    for (int32_t l : s.edge_labels) lines += class_names[l] + "\n";
-    io::write_file_atomically(o.eseg, lines);
-  }
-  if (!s.model_points.empty()) {
-    o.points_ply = std::filesystem::path(ply).replace_extension(".points.ply").string();
-    io::write_labelled_points_ply(o.points_ply, s.model_points, s.model_labels);
-  }
-  return o;
+  files.add(names.ply, [&](std::ostream& o) { io::write_colored_ply(o, s.vertices, s.faces, colors); });
+  if (s.edge_labels.empty())
+    names.eseg.clear();
+  else
+    files.add(names.eseg, [&](std::ostream& o) {
+      for (int32_t l : s.edge_labels) o << class_names[l] << "\n";
+    });
+  if (s.model_points.empty())
+    names.points_ply.clear();
+  else
+    files.add(names.points_ply,
+              [&](std::ostream& o) { io::write_labelled_points_ply(o, s.model_points, s.model_labels); });
+  files.commit();
+  return names;
 }
 
 }  // namespace
@@ -72,15 +82,20 @@ Command add_segment_command(CLI::App& app, const Globals& globals) {
   sub->add_option("input", opt->input, "Mesh file (.obj .off .ply .stl), or a point cloud for point models")
       ->required();
   sub->add_option("--out", opt->out,
-                  "Coloured mesh or cloud to write (.ply); edge labels go to the same name with .eseg")
-      ->required();
+                  "Coloured mesh or cloud to write (.ply); edge labels go to the same name with .eseg, the points "
+                  "a point model labelled to .points.ply")
+      ->required()
+      ->check(output_named(".ply"));
   sub->add_flag("--json", opt->json, "Print labels, counts and the colour legend as JSON");
   return {sub, [opt, &globals] {
+            const Outputs planned = output_names(opt->out);
+            for (const std::string& f : {planned.ply, planned.eseg, planned.points_ply})
+              check_not_input(f, {opt->input, opt->model});
             const std::unique_ptr<models::Model> model = models::load_model(opt->model);
             const std::vector<std::string>& names = model->class_names();
             const models::Segmentation s = model->segment(opt->input);
             warn(globals, s.warnings);
-            const Outputs files = write_outputs(s, names, opt->out);
+            const Outputs files = write_outputs(s, names, planned);
             const std::vector<int32_t>& labels = s.is_mesh() ? s.face_labels : s.point_labels;
             const std::string unit = s.is_mesh() ? "faces" : "points";
             const bool edges = !s.edge_labels.empty(), seen = !s.model_points.empty();
@@ -104,12 +119,12 @@ Command add_segment_command(CLI::App& app, const Globals& globals) {
               print_json(j);
               return;
             }
-            out() << opt->input << ": " << labels.size() << " " << unit;
+            out() << printable(opt->input) << ": " << labels.size() << " " << unit;
             if (edges) out() << ", " << s.edge_labels.size() << " edges";
             if (seen) out() << " (the model saw " << s.model_labels.size() << " points)";
             out() << "\nlabel  colour   " << unit << (edges ? "  edges" : "") << "\n";
             for (size_t c = 0; c < names.size(); ++c) {
-              out() << names[c] << "      " << io::color_hex(io::label_color(c)) << "  " << count[c];
+              out() << printable(names[c]) << "      " << io::color_hex(io::label_color(c)) << "  " << count[c];
               if (edges) out() << "  " << edge_count[c];
               out() << "\n";
             }

@@ -3,7 +3,7 @@
 // summary on stdout (--json for JSON). The preset picks the model family
 // (models/family.h); each family adds its own flags, which other families'
 // presets refuse.
-#include <cmath>
+#include <limits>
 #include <memory>
 #include <ostream>
 
@@ -13,6 +13,8 @@
 namespace geograd::cli {
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Where CLI11 parses one family option into; copied into the request if given.
 struct FamilyFlag {
@@ -36,19 +38,7 @@ struct FamilyFlag {
   }
 };
 
-const CLI::Validator kFinite(
-    [](std::string& s) {
-      double v = 0;
-      return CLI::detail::lexical_cast(s, v) && std::isfinite(v) ? std::string() : "must be a finite number";
-    },
-    "FINITE");
-
-// A range check for the spec's bounds (a side without one is open).
-CLI::Validator range_of(const models::OptionSpec& spec) {
-  const double lo = std::isfinite(spec.min) ? spec.min : std::numeric_limits<double>::lowest();
-  const double hi = std::isfinite(spec.max) ? spec.max : std::numeric_limits<double>::max();
-  return CLI::Range(lo, hi);
-}
+CLI::Validator range_of(const models::OptionSpec& spec) { return number_in(spec.min, spec.max); }
 
 void add_family_flag(CLI::App& sub, FamilyFlag& f) {
   using Kind = models::OptionSpec::Kind;
@@ -57,7 +47,7 @@ void add_family_flag(CLI::App& sub, FamilyFlag& f) {
     case Kind::Flag: f.option = sub.add_flag(name, f.flag, f.spec.help); break;
     case Kind::Integer: f.option = sub.add_option(name, f.integer, f.spec.help)->check(range_of(f.spec)); break;
     case Kind::Real:
-      f.option = sub.add_option(name, f.real, f.spec.help)->check(kFinite)->check(range_of(f.spec));
+      f.option = sub.add_option(name, f.real, f.spec.help)->check(range_of(f.spec));
       break;
     case Kind::Text:
       f.option = sub.add_option(name, f.text, f.spec.help);
@@ -114,34 +104,42 @@ Command add_train_command(CLI::App& app, const Globals& globals) {
       ->check(CLI::ExistingDirectory);
   sub->add_option("--out", opt->req.out_path, "Best checkpoint; MODEL.last.safetensors, MODEL.metrics.jsonl and "
                                               "MODEL.curves.svg are written beside it")
-      ->required();
+      ->required()
+      ->check(output_named(".safetensors"));
   sub->add_option("--epochs", opt->epochs,
                   "Total epochs (default: the preset's schedule; MeshCNN runs a given number half at the initial "
                   "lr, half decaying to 0; point models: the schedule's length)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--batch", opt->batch, "Meshes or clouds per batch")->check(CLI::PositiveNumber);
-  sub->add_option("--lr", opt->lr, "Initial learning rate")->check(kFinite)->check(CLI::PositiveNumber);
-  sub->add_option("--seed", opt->req.seed, "Seed of every random choice (same seed + threads = same model)");
+      ->check(number_in(1, kInf));
+  sub->add_option("--batch", opt->batch, "Meshes or clouds per batch")->check(number_in(1, kInf));
+  sub->add_option("--lr", opt->lr, "Initial learning rate")->check(positive_number());
+  sub->add_option("--seed", opt->req.seed, "Seed of every random choice (same seed + threads = same model)")
+      ->check(seed_value());
   sub->add_option("--resume", opt->req.resume_path, "Continue from a MODEL.last.safetensors")
       ->check(CLI::ExistingFile);
   sub->add_option("--stop-after", opt->stop_after, "End after this epoch of the schedule (continue with --resume)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(1, kInf));
   // Each family's flags, once per name (families may share one).
   for (const models::Family* f : models::families())
     for (const models::OptionSpec& spec : f->train_options) {
       bool known = false;
       for (const FamilyFlag& g : opt->family_flags) known = known || g.spec.name == spec.name;
-      if (!known) opt->family_flags.push_back({spec});
+      if (known) continue;
+      opt->family_flags.emplace_back();
+      opt->family_flags.back().spec = spec;
     }
   for (FamilyFlag& f : opt->family_flags) add_family_flag(*sub, f);
   sub->add_flag("--json", opt->json, "Print the summary as JSON");
-  return {sub, [opt, &globals] {
+  return {sub, [opt, sub, &globals] {
             models::TrainRequest req = opt->req;
             if (opt->epochs) req.epochs = opt->epochs;
             if (opt->batch) req.batch_size = opt->batch;
-            if (opt->lr > 0) req.lr = opt->lr;
+            if (sub->count("--lr")) req.lr = opt->lr;
             if (opt->stop_after) req.stop_after = opt->stop_after;
             req.quiet = globals.quiet;
+            // A run resumes from MODEL.last.safetensors and rewrites it; nothing else may be its input.
+            if (!req.resume_path.empty())
+              for (const std::string& f : {req.out_path, train::metrics_path(req.out_path), train::curves_path(req.out_path)})
+                check_not_input(f, {req.resume_path});
             for (const FamilyFlag& f : opt->family_flags)
               if (f.option->count() > 0) req.options[f.spec.name] = f.value();
             print_summary(models::train_model(req), req.preset, req.out_path, opt->json);

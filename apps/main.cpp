@@ -3,6 +3,8 @@
 // subcommand and turns every failure into an exit code (see cli.h).
 #include <algorithm>
 #include <iostream>
+#include <limits>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,20 @@ std::string one_line(std::string s) {
   return s;
 }
 
+// --threads beyond a few per core only costs memory (each worker keeps its
+// buffers); more than kMaxThreadsPerCore per core is capped, with a warning.
+constexpr int kMaxThreadsPerCore = 4;
+
+int thread_count(const Globals& globals) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int cap = kMaxThreadsPerCore * cores;
+  if (globals.threads <= cap) return globals.threads;
+  warn(globals, {"--threads " + std::to_string(globals.threads) + " is more than " +
+                 std::to_string(kMaxThreadsPerCore) + " per core on these " + std::to_string(cores) +
+                 " cores; using " + std::to_string(cap)});
+  return cap;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -54,7 +70,7 @@ int main(int argc, char** argv) {
   Globals globals;
   app.set_version_flag("--version", version_text, "Print the versions of geograd and the libraries it was built with");
   app.add_option("--threads", globals.threads, "Worker threads (default: GEOGRAD_NUM_THREADS, else all cores)")
-      ->check(CLI::Range(1, 4096));
+      ->check(number_in(1, std::numeric_limits<double>::infinity()));
   app.add_option("--precision", globals.precision,
                  "Float32 matrix products: fp32, or bf16 (inputs rounded to bfloat16, float32 sums, on Intel AMX; "
                  "about 2-5x faster, ~3 significant digits per product input; default: GEOGRAD_MATMUL_PRECISION, "
@@ -81,13 +97,17 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   try {
-    if (globals.threads > 0) geograd::set_num_threads(globals.threads);
+    if (globals.threads > 0) geograd::set_num_threads(thread_count(globals));
     if (!globals.precision.empty())
       geograd::set_matmul_precision(globals.precision == "bf16" ? geograd::MatmulPrecision::bf16
                                                                 : geograd::MatmulPrecision::fp32);
     for (const Command& c : commands)
       if (*c.app) c.run();
+    finish_output();
     return kExitOk;
+  } catch (const UsageError& e) {
+    std::cerr << "geograd: usage error: " << one_line(e.what()) << "\nRun 'geograd --help' for usage.\n";
+    return kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "geograd: error: " << one_line(e.what()) << "\n";
     return kExitFailure;

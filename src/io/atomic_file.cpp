@@ -1,35 +1,159 @@
 #include "geograd/io/atomic_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <ext/stdio_filebuf.h>
+#include <filesystem>
 
 #include "geograd/core/error.h"
 
 namespace geograd::io {
 
-void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  try {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    GEOGRAD_CHECK_AS(IoError, out.good(), path, ": cannot open for writing (", std::strerror(errno), ")");
-    write(out);
-    out.flush();
-    GEOGRAD_CHECK_AS(IoError, out.good(), path, ": write failed (", std::strerror(errno), ")");
-    out.close();
-    GEOGRAD_CHECK_AS(IoError, std::rename(tmp.c_str(), path.c_str()) == 0, path, ": cannot rename the temporary file (",
-                     std::strerror(errno), ")");
-  } catch (...) {
-    std::remove(tmp.c_str());
-    throw;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string error_text() { return std::strerror(errno); }
+
+// Where `path` really writes: the file a chain of symbolic links ends at
+// (which need not exist yet); a loop is an error.
+fs::path resolve(const std::string& path) {
+  constexpr int kMaxLinks = 40;  // as the kernel's own limit
+  fs::path p = path;
+  std::error_code ec;
+  for (int links = 0; fs::is_symlink(fs::symlink_status(p, ec)); ++links) {
+    GEOGRAD_CHECK_AS(IoError, links < kMaxLinks, path, ": cannot follow the symbolic link (a loop)");
+    const fs::path target = fs::read_symlink(p, ec);
+    GEOGRAD_CHECK_AS(IoError, !ec, path, ": cannot follow the symbolic link (", ec.message(), ")");
+    p = target.is_absolute() ? target : p.parent_path() / target;
   }
+  return p;
+}
+
+std::string directory_of(const fs::path& p) {
+  return p.has_parent_path() ? p.parent_path().string() : std::string(".");
+}
+
+// A new file in `dir` that has no name yet (fd), or, where the file system
+// cannot make one, a named temporary (name set).
+struct Temporary {
+  int fd = -1;
+  std::string name;
+};
+
+Temporary create_temporary(const fs::path& target, const std::string& path) {
+  Temporary t;
+  t.fd = ::open(directory_of(target).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+  if (t.fd < 0 && (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL)) {
+    t.name = target.string() + ".tmp." + std::to_string(::getpid());
+    t.fd = ::open(t.name.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  }
+  GEOGRAD_CHECK_AS(IoError, t.fd >= 0, path, ": cannot create a file in ", directory_of(target), " (", error_text(),
+                   ")");
+  return t;
+}
+
+// Runs `write` on the stream over `fd` (which it closes) and reports any failure
+// against `path`; `sync` makes the bytes durable before a rename publishes them.
+void write_to(int fd, const std::string& path, const std::function<void(std::ostream&)>& write, bool sync) {
+  __gnu_cxx::stdio_filebuf<char> buf(fd, std::ios::out | std::ios::binary);
+  std::ostream out(&buf);
+  try {
+    write(out);
+  } catch (const std::exception& e) {
+    throw IoError(path + ": " + e.what());
+  }
+  out.flush();
+  GEOGRAD_CHECK_AS(IoError, out.good(), path, ": write failed (", error_text(), ")");
+  GEOGRAD_CHECK_AS(IoError, !sync || ::fsync(fd) == 0 || errno == EINVAL, path, ": write failed (", error_text(), ")");
+}
+
+}  // namespace
+
+struct StagedFiles::File {
+  std::string path;    // as given, for messages
+  fs::path target;     // where the contents go
+  Temporary temporary;
+  bool through = false;  // a device or FIFO: already written through
+
+  ~File() {
+    if (temporary.fd >= 0) ::close(temporary.fd);
+    if (!temporary.name.empty()) std::remove(temporary.name.c_str());
+  }
+};
+
+StagedFiles::StagedFiles() = default;
+StagedFiles::~StagedFiles() = default;
+
+void StagedFiles::add(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  auto file = std::make_unique<File>();
+  file->path = path;
+  file->target = resolve(path);
+  std::error_code ec;
+  const fs::file_status status = fs::status(file->target, ec);
+  GEOGRAD_CHECK_AS(IoError, !fs::is_directory(status), path, ": is a directory");
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    // Replacing a device node or FIFO by a regular file would destroy it.
+    const int fd = ::open(file->target.c_str(), O_WRONLY | O_CLOEXEC);
+    GEOGRAD_CHECK_AS(IoError, fd >= 0, path, ": cannot open for writing (", error_text(), ")");
+    write_to(fd, path, write, false);
+    file->through = true;
+  } else {
+    file->temporary = create_temporary(file->target, path);
+    // write_to owns the descriptor from here; keep a duplicate to link the file by.
+    const int fd = ::dup(file->temporary.fd);
+    GEOGRAD_CHECK_AS(IoError, fd >= 0, path, ": ", error_text());
+    write_to(fd, path, write, true);
+  }
+  files_.push_back(std::move(file));
+}
+
+void StagedFiles::commit() {
+  for (const auto& f : files_) {
+    if (f->through) continue;
+    std::string name = f->temporary.name;
+    if (name.empty()) {
+      // Give the unnamed file a name only now, for the instant before the rename.
+      name = f->target.string() + ".tmp." + std::to_string(::getpid());
+      const std::string self = "/proc/self/fd/" + std::to_string(f->temporary.fd);
+      ::unlink(name.c_str());
+      GEOGRAD_CHECK_AS(IoError, ::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, name.c_str(), AT_SYMLINK_FOLLOW) == 0,
+                       f->path, ": cannot create the file (", error_text(), ")");
+      f->temporary.name = name;
+    }
+    GEOGRAD_CHECK_AS(IoError, std::rename(name.c_str(), f->target.c_str()) == 0, f->path,
+                     ": cannot put the new file in place (", error_text(), ")");
+    f->temporary.name.clear();
+  }
+  files_.clear();
+}
+
+void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  StagedFiles files;
+  files.add(path, write);
+  files.commit();
 }
 
 void write_file_atomically(const std::string& path, const std::string& contents) {
   write_atomically(path, [&](std::ostream& out) { out.write(contents.data(), static_cast<std::streamsize>(contents.size())); });
+}
+
+void check_writable(const std::string& path) {
+  const fs::path target = resolve(path);
+  std::error_code ec;
+  const fs::file_status status = fs::status(target, ec);
+  GEOGRAD_CHECK_AS(IoError, !fs::is_directory(status), path, ": is a directory");
+  if (fs::exists(status) && !fs::is_regular_file(status)) return;  // written through
+  const std::string dir = directory_of(target);
+  GEOGRAD_CHECK_AS(IoError, fs::is_directory(dir, ec), path, ": the directory ", dir, " does not exist");
+  Temporary probe = create_temporary(target, path);
+  ::close(probe.fd);
+  if (!probe.name.empty()) std::remove(probe.name.c_str());
 }
 
 }  // namespace geograd::io

@@ -26,47 +26,53 @@ std::string color_hex(const Rgb& c) {
   return buf;
 }
 
-void write_colored_ply(const std::string& path, const std::vector<double>& vertices, const std::vector<int32_t>& faces,
+void write_colored_ply(std::ostream& out, const std::vector<double>& vertices, const std::vector<int32_t>& faces,
                        const std::vector<Rgb>& face_colors) {
   GEOGRAD_CHECK_AS(IoError, vertices.size() % 3 == 0 && faces.size() % 3 == 0 && face_colors.size() * 3 == faces.size(),
-                   path, ": ", faces.size() / 3, " faces but ", face_colors.size(), " face colours");
+                   faces.size() / 3, " faces but ", face_colors.size(), " face colours");
   const size_t V = vertices.size() / 3, F = faces.size() / 3;
-  for (int32_t v : faces) GEOGRAD_CHECK_AS(IoError, v >= 0 && static_cast<size_t>(v) < V, path, ": face index ", v, " out of range");
-  write_atomically(path, [&](std::ostream& out) {
-    out << "ply\nformat ascii 1.0\ncomment written by geograd\nelement vertex " << V
-        << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << F
-        << "\nproperty list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
-           "end_header\n";
-    char buf[96];
-    for (size_t i = 0; i < V; ++i) {
-      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", vertices[3 * i], vertices[3 * i + 1], vertices[3 * i + 2]);
-      out << buf;
-    }
-    for (size_t f = 0; f < F; ++f) {
-      const Rgb& c = face_colors[f];
-      std::snprintf(buf, sizeof buf, "3 %d %d %d %u %u %u\n", faces[3 * f], faces[3 * f + 1], faces[3 * f + 2], c[0], c[1],
-                    c[2]);
-      out << buf;
-    }
-  });
+  for (int32_t v : faces) GEOGRAD_CHECK_AS(IoError, v >= 0 && static_cast<size_t>(v) < V, "face index ", v, " out of range");
+  out << "ply\nformat ascii 1.0\ncomment written by geograd\nelement vertex " << V
+      << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << F
+      << "\nproperty list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+         "end_header\n";
+  char buf[96];
+  for (size_t i = 0; i < V; ++i) {
+    std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", vertices[3 * i], vertices[3 * i + 1], vertices[3 * i + 2]);
+    out << buf;
+  }
+  for (size_t f = 0; f < F; ++f) {
+    const Rgb& c = face_colors[f];
+    std::snprintf(buf, sizeof buf, "3 %d %d %d %u %u %u\n", faces[3 * f], faces[3 * f + 1], faces[3 * f + 2], c[0], c[1],
+                  c[2]);
+    out << buf;
+  }
+}
+
+void write_colored_ply(const std::string& path, const std::vector<double>& vertices, const std::vector<int32_t>& faces,
+                       const std::vector<Rgb>& face_colors) {
+  write_atomically(path, [&](std::ostream& out) { write_colored_ply(out, vertices, faces, face_colors); });
+}
+
+void write_labelled_points_ply(std::ostream& out, const std::vector<double>& points,
+                               const std::vector<int32_t>& labels) {
+  GEOGRAD_CHECK_AS(IoError, points.size() == 3 * labels.size(), points.size() / 3, " points but ", labels.size(),
+                   " labels");
+  out << "ply\nformat ascii 1.0\ncomment written by geograd\nelement vertex " << labels.size()
+      << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+         "property uchar blue\nproperty int label\nend_header\n";
+  char buf[128];
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const Rgb c = label_color(labels[i]);
+    std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g %u %u %u %d\n", points[3 * i], points[3 * i + 1],
+                  points[3 * i + 2], c[0], c[1], c[2], labels[i]);
+    out << buf;
+  }
 }
 
 void write_labelled_points_ply(const std::string& path, const std::vector<double>& points,
                                const std::vector<int32_t>& labels) {
-  GEOGRAD_CHECK_AS(IoError, points.size() == 3 * labels.size(), path, ": ", points.size() / 3, " points but ",
-                   labels.size(), " labels");
-  write_atomically(path, [&](std::ostream& out) {
-    out << "ply\nformat ascii 1.0\ncomment written by geograd\nelement vertex " << labels.size()
-        << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
-           "property uchar blue\nproperty int label\nend_header\n";
-    char buf[128];
-    for (size_t i = 0; i < labels.size(); ++i) {
-      const Rgb c = label_color(labels[i]);
-      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g %u %u %u %d\n", points[3 * i], points[3 * i + 1],
-                    points[3 * i + 2], c[0], c[1], c[2], labels[i]);
-      out << buf;
-    }
-  });
+  write_atomically(path, [&](std::ostream& out) { write_labelled_points_ply(out, points, labels); });
 }
 
 }  // namespace geograd::io

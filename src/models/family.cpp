@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "geograd/core/error.h"
+#include "geograd/io/atomic_file.h"
 #include "geograd/io/checkpoint.h"
 
 namespace geograd::models {
@@ -29,6 +30,7 @@ const Family& family_of_preset(const std::string& preset) {
 train::TrainSummary train_model(const TrainRequest& request) {
   const Family& family = family_of_preset(request.preset);
   check_options(request, family.train_options, family.title);
+  if (!request.out_path.empty()) io::check_writable(request.out_path);  // before hours of training, not after
   return family.train(request);
 }
 
