@@ -1,6 +1,7 @@
 #include "geograd/io/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -37,6 +38,20 @@ fs::path resolve(const std::string& path) {
 
 std::string directory_of(const fs::path& p) {
   return p.has_parent_path() ? p.parent_path().string() : std::string(".");
+}
+
+// NAME.tmp.PID files of processes that no longer run: what a process killed in
+// the instant between naming its temporary and renaming it left behind.
+void remove_stale_temporaries(const fs::path& target) {
+  const std::string prefix = target.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(directory_of(target), ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove(entry.path(), ec);
+  }
 }
 
 // A new file in `dir` that has no name yet (fd), or, where the file system
@@ -104,6 +119,7 @@ void StagedFiles::add(const std::string& path, const std::function<void(std::ost
     write_to(fd, path, write, false);
     file->through = true;
   } else {
+    remove_stale_temporaries(file->target);
     file->temporary = create_temporary(file->target, path);
     // write_to owns the descriptor from here; keep a duplicate to link the file by.
     const int fd = ::dup(file->temporary.fd);

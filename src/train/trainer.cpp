@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "geograd/core/error.h"
@@ -45,36 +46,47 @@ void record_epoch(TrainSummary& s, const EpochRecord& r) {
   if (s.best_epoch == 0 || accuracy_of(r) > s.best_accuracy) s.best_epoch = r.epoch, s.best_accuracy = accuracy_of(r);
 }
 
-// A resumed run continues the record of the run it resumes: epochs 1..`epoch` from
-// MODEL.metrics.jsonl, so the best checkpoint is replaced only by a better epoch and
-// the metrics and curves keep the whole history.
-void restore_history(const std::string& out_path, int64_t epoch, TrainSummary& s) {
-  std::ifstream in(metrics_path(out_path));
-  GEOGRAD_CHECK(in, "resuming at epoch ", epoch, " needs the run's history, ", metrics_path(out_path),
-                ", which cannot be read");
+std::string history_lines(const TrainSummary& s) {
+  std::string lines;
+  for (const EpochRecord& r : s.epochs) lines += to_json(r).dump() + "\n";
+  return lines;
+}
+
+// A resumed run continues the record of the run it resumes: epochs 1..`epoch`,
+// so the best checkpoint is replaced only by a better epoch and the metrics and
+// curves keep the whole history. `source` names where the lines came from.
+void restore_history(std::istream& in, const std::string& source, int64_t epoch, TrainSummary& s) {
   std::string line;
   int line_no = 0;
-  while (std::getline(in, line) && static_cast<int64_t>(s.epochs.size()) < epoch) {
+  while (static_cast<int64_t>(s.epochs.size()) < epoch && std::getline(in, line)) {
     ++line_no;
     EpochRecord r;
     try {
       r = from_json(nlohmann::json::parse(line));
     } catch (const nlohmann::json::exception& e) {
-      throw IoError(metrics_path(out_path) + ":" + std::to_string(line_no) + ": not an epoch record (" + e.what() +
-                    ")");
+      throw IoError(source + ":" + std::to_string(line_no) + ": not an epoch record (" + e.what() + ")");
     }
-    GEOGRAD_CHECK(r.epoch == line_no, metrics_path(out_path), ":", line_no, ": expected epoch ", line_no, ", found ",
-                  r.epoch);
+    GEOGRAD_CHECK(r.epoch == line_no, source, ":", line_no, ": expected epoch ", line_no, ", found ", r.epoch);
     record_epoch(s, r);
   }
-  GEOGRAD_CHECK(static_cast<int64_t>(s.epochs.size()) == epoch, metrics_path(out_path), " records ", s.epochs.size(),
+  GEOGRAD_CHECK(static_cast<int64_t>(s.epochs.size()) == epoch, source, " records ", s.epochs.size(),
                 " epochs, but the checkpoint resumes after epoch ", epoch);
 }
 
+void restore_history(const TrainerOptions& opt, int64_t epoch, TrainSummary& s) {
+  if (!opt.history.empty()) {
+    std::istringstream in(opt.history);
+    return restore_history(in, "the resumed checkpoint's history", epoch, s);
+  }
+  // A checkpoint written before the history moved into it.
+  std::ifstream in(metrics_path(opt.out_path));
+  GEOGRAD_CHECK(in, "resuming at epoch ", epoch, " needs the run's history, ", metrics_path(opt.out_path),
+                ", which cannot be read");
+  restore_history(in, metrics_path(opt.out_path), epoch, s);
+}
+
 void write_outputs(const std::string& out_path, const TrainSummary& s) {
-  std::string lines;
-  for (const EpochRecord& r : s.epochs) lines += to_json(r).dump() + "\n";
-  io::write_file_atomically(metrics_path(out_path), lines);
+  io::write_file_atomically(metrics_path(out_path), history_lines(s));
   std::vector<Curve> curves{{"loss", {}, false}, {"train accuracy", {}, true}, {"test accuracy", {}, true}};
   for (const EpochRecord& r : s.epochs) {
     curves[0].values.push_back(r.loss);
@@ -90,6 +102,22 @@ std::string last_checkpoint_path(const std::string& out_path) { return stem_of(o
 std::string metrics_path(const std::string& out_path) { return stem_of(out_path) + ".metrics.jsonl"; }
 std::string curves_path(const std::string& out_path) { return stem_of(out_path) + ".curves.svg"; }
 
+int64_t resume_epoch(const std::map<std::string, std::string>& extra, const std::string& path,
+                     TrainerOptions& options) {
+  const auto epoch = extra.find("epoch");
+  GEOGRAD_CHECK(epoch != extra.end(), path, " does not record its epoch");
+  int64_t e = 0;
+  try {
+    e = std::stoll(epoch->second);
+  } catch (const std::exception&) {
+    throw IoError(path + ": the epoch '" + epoch->second + "' is not a number");
+  }
+  GEOGRAD_CHECK_AS(IoError, e >= 1, path, ": the epoch ", e, " is not a finished epoch");
+  const auto history = extra.find("history");
+  if (history != extra.end()) options.history = history->second;
+  return e;
+}
+
 TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& scheduler, const TrainerOptions& opt) {
   GEOGRAD_CHECK(opt.epochs >= 1 && opt.batch_size >= 1, "training needs epochs >= 1 and batch size >= 1 (got ",
                 opt.epochs, " and ", opt.batch_size, ")");
@@ -99,12 +127,19 @@ TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& sc
   TrainSummary summary;
   const auto start = std::chrono::steady_clock::now();
   const int last_epoch = opt.last_epoch();
-  GEOGRAD_CHECK(scheduler.epoch() < last_epoch, "nothing to train: the run is at epoch ", scheduler.epoch(),
-                " and stops after epoch ", last_epoch);
-  if (scheduler.epoch() > 0 && !opt.out_path.empty()) restore_history(opt.out_path, scheduler.epoch(), summary);
+  if (scheduler.epoch() > 0 && (!opt.history.empty() || !opt.out_path.empty()))
+    restore_history(opt, scheduler.epoch(), summary);
+  if (scheduler.epoch() >= last_epoch) {
+    // Still remake the side files: the run may have been killed after its last checkpoint.
+    if (!opt.out_path.empty()) write_outputs(opt.out_path, summary);
+    throw Error("nothing to train: the run is at epoch " + std::to_string(scheduler.epoch()) +
+                " and stops after epoch " + std::to_string(last_epoch));
+  }
   for (int epoch = static_cast<int>(scheduler.epoch()) + 1; epoch <= last_epoch; ++epoch) {
-    // One generator per epoch, so a resumed run shuffles as an uninterrupted one.
+    // One generator per epoch, so a resumed run shuffles as an uninterrupted one;
+    // likewise the global one that dropout draws from.
     const std::vector<int> order = Rng(hash_draw(opt.seed ^ 0x5eedull, epoch)).permutation(static_cast<int>(n));
+    manual_seed(hash_draw(opt.seed ^ 0xd209u, epoch));
     const int num_batches = static_cast<int>(opt.drop_last && n >= opt.batch_size ? n / opt.batch_size
                                                                                  : (n + opt.batch_size - 1) / opt.batch_size);
     progress.start_epoch(epoch, num_batches);
@@ -139,10 +174,14 @@ TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& sc
     const double acc = accuracy_of(rec);
     const bool best = summary.best_epoch == epoch;
     if (!opt.out_path.empty()) {
-      const std::map<std::string, std::string> meta{{"epoch", std::to_string(epoch)},
-                                                    {"test_accuracy", std::to_string(acc)}};
-      task.save(last_checkpoint_path(opt.out_path), meta, optimizer.state());
+      // The last checkpoint is the run's state; it is written after the best
+      // one, so a run killed between the two resumes into the same bits, and
+      // it carries the history the side files are made from.
+      std::map<std::string, std::string> meta{{"epoch", std::to_string(epoch)},
+                                              {"test_accuracy", std::to_string(acc)}};
       if (best) task.save(opt.out_path, meta, {});
+      meta["history"] = history_lines(summary);
+      task.save(last_checkpoint_path(opt.out_path), meta, optimizer.state());
       write_outputs(opt.out_path, summary);
     }
   }

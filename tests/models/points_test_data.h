@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "geograd/core/random.h"
+#include "geograd/models/points/config.h"
 #include "geograd/models/points/network.h"
 #include "geograd/nn/linear.h"
 #include "geograd/ops/ops.h"

@@ -4,7 +4,9 @@
 //   - a regular file (or a new one) is replaced atomically: the contents go to
 //     an unnamed file in the same directory (O_TMPFILE; a named
 //     NAME.tmp.PID where the file system has none), flushed and synced, and are
-//     then renamed over the path, so a killed process leaves no temporary behind;
+//     then renamed over the path, so a killed process leaves no temporary behind
+//     (but for one killed between naming and renaming it, whose NAME.tmp.PID
+//     the next write of NAME removes);
 //   - a symbolic link is followed: the file it names is replaced, the link stays;
 //   - a device, FIFO or socket (/dev/null, /dev/stdout) is written through,
 //     never replaced, and its write errors are reported (/dev/full);

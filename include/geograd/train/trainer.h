@@ -3,13 +3,19 @@
 // generator, optimiser and schedule steps, evaluation on the test split after each
 // epoch, progress on stderr, and next to the checkpoint MODEL.safetensors:
 //   MODEL.safetensors          best test accuracy so far
-//   MODEL.last.safetensors     the latest epoch (what --resume continues from)
-//   MODEL.metrics.jsonl        one JSON object per epoch
-//   MODEL.curves.svg           loss and accuracy curves
+//   MODEL.last.safetensors     the latest epoch: the run's whole state (weights,
+//                              optimiser, epoch, the history of every epoch);
+//                              what --resume continues from
+//   MODEL.metrics.jsonl        one JSON object per epoch (made from the history)
+//   MODEL.curves.svg           loss and accuracy curves (likewise)
+// Each epoch writes them in this order: best (if it is), last, then the two
+// made from it, each file atomically (io/atomic_file.h). So a run killed at any
+// point resumes from MODEL.last.safetensors into the same bits as a run never
+// killed, and the side files are rewritten from its history.
 // A task supplies the model-specific parts (batching, loss, metrics, checkpoint
 // metadata) through the Task interface. A resumed run (the scheduler past epoch 0)
-// first reads the earlier epochs back from MODEL.metrics.jsonl, so the best
-// checkpoint, the metrics and the curves continue the run it resumes. The caching
+// first takes back the earlier epochs, so the best checkpoint, the metrics and
+// the curves continue the run it resumes. The caching
 // allocator's parked blocks are released around each evaluation (training and
 // evaluation use different shapes; keeping both sets would add their peaks).
 #include <algorithm>
@@ -55,6 +61,9 @@ struct TrainerOptions {
   uint64_t seed = 0;
   std::string out_path;  // MODEL.safetensors; empty = write nothing
   bool quiet = false;
+  // A resumed run: the history its checkpoint carries (JSON lines, one epoch
+  // each); empty: read from MODEL.metrics.jsonl (checkpoints of older versions).
+  std::string history;
   // The last epoch this run trains.
   int last_epoch() const { return stop_after > 0 ? std::min(stop_after, epochs) : epochs; }
 };
@@ -77,6 +86,11 @@ struct TrainSummary {
 std::string last_checkpoint_path(const std::string& out_path);
 std::string metrics_path(const std::string& out_path);
 std::string curves_path(const std::string& out_path);
+
+// A training checkpoint's metadata (`extra`, read from `path`) as a resumed
+// run needs it: the epoch it ends (returned) and its history (into options).
+int64_t resume_epoch(const std::map<std::string, std::string>& extra, const std::string& path,
+                     TrainerOptions& options);
 
 TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& scheduler, const TrainerOptions& options);
 

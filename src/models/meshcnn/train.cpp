@@ -178,6 +178,7 @@ train::TrainSummary train_meshcnn(const models::TrainRequest& req) {
   adam.lr = recipe.lr;
   optim::Adam optimizer(model.net->parameters(), adam);
   optim::LrScheduler scheduler(optimizer, optim::meshcnn_linear_decay(recipe.niter, recipe.niter_decay));
+  train::TrainerOptions opt;
   if (!req.resume_path.empty()) {
     std::map<std::string, Tensor> optimizer_state;
     MeshModel resumed = load_model(req.resume_path, &optimizer_state);
@@ -187,13 +188,10 @@ train::TrainSummary train_meshcnn(const models::TrainRequest& req) {
                   " holds no optimiser state: resume from the MODEL.last.safetensors a run writes");
     model.net->load_state(resumed.net->state());
     optimizer.load_state(optimizer_state);
-    const auto epoch = resumed.info.extra.find("epoch");
-    GEOGRAD_CHECK(epoch != resumed.info.extra.end(), req.resume_path, " does not record its epoch");
-    scheduler.set_epoch(std::stoll(epoch->second));
+    scheduler.set_epoch(train::resume_epoch(resumed.info.extra, req.resume_path, opt));
   }
 
   MeshCnnTask task(model, train_split, test_split, recipe, req.seed, fresh_augment);
-  train::TrainerOptions opt;
   opt.epochs = recipe.epochs();
   if (req.stop_after) opt.stop_after = *req.stop_after;
   if (!fresh_augment)

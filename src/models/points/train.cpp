@@ -200,6 +200,7 @@ train::TrainSummary train_points(const models::TrainRequest& req, const NetworkB
   model.info.seed = req.seed;
   std::unique_ptr<optim::Optimizer> optimizer = make_optimizer(preset.recipe, model.net->parameters());
   optim::LrScheduler scheduler(*optimizer, make_schedule(preset.recipe));
+  train::TrainerOptions opt;
   if (!req.resume_path.empty()) {
     std::map<std::string, Tensor> optimizer_state;
     PointModel resumed = load_point_model(req.resume_path, &optimizer_state, build);
@@ -209,13 +210,10 @@ train::TrainSummary train_points(const models::TrainRequest& req, const NetworkB
                   " holds no optimiser state: resume from the MODEL.last.safetensors a run writes");
     model.net->load_state(resumed.net->state());
     optimizer->load_state(optimizer_state);
-    const auto epoch = resumed.info.extra.find("epoch");
-    GEOGRAD_CHECK(epoch != resumed.info.extra.end(), req.resume_path, " does not record its epoch");
-    scheduler.set_epoch(std::stoll(epoch->second));
+    scheduler.set_epoch(train::resume_epoch(resumed.info.extra, req.resume_path, opt));
   }
 
   PointTask task(model, train_set, test_set, preset.recipe, req.seed);
-  train::TrainerOptions opt;
   opt.epochs = preset.recipe.epochs;
   if (req.stop_after) opt.stop_after = *req.stop_after;
   opt.batch_size = preset.recipe.batch_size;
