@@ -120,3 +120,19 @@ TEST_F(CliOutputs, ClassNamesFromACheckpointPrintAsOneLine) {
   EXPECT_FALSE(contains(r.out, "\x1b")) << "a terminal escape reached the screen";
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
 }
+
+TEST_F(CliOutputs, AMeshFarBelowTheModelsResolutionIsClassifiedWithAWarning) {
+  geograd::testing::write_bytes(dir.file("tri.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::string args = "classify --model '" + kData + "/models/shrec_16.safetensors' '" + dir.file("tri.obj") + "'";
+  const Outcome text = run(args);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_TRUE(contains(text.err, "tri.obj: 3 edges, under half the model's input size of 750")) << text.err;
+  const Outcome json = run(args + " --json -q");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const std::string warning = nlohmann::json::parse(json.out)[0]["warnings"][0];
+  EXPECT_TRUE(contains(warning, "3 edges")) << json.out;
+  // A mesh of the model's own resolution gets none.
+  const Outcome usual = run("classify --model '" + kData + "/models/shrec_16.safetensors' '" + kData +
+                            "/shrec_16_mini/alien/test/T124.obj'");
+  EXPECT_EQ(usual.err, "") << usual.err;
+}

@@ -10,6 +10,19 @@ namespace geograd::models::meshcnn {
 
 namespace fs = std::filesystem;
 
+namespace {
+// A mesh far smaller than those the model was trained on still gets an answer;
+// say how little it may mean (MeshCNN learns the resolution it was trained at).
+std::vector<std::string> warnings_of(const mesh::PreparedMesh& prepared, const NetConfig& c) {
+  std::vector<std::string> w = prepared.warnings;
+  if (2 * prepared.num_edges() < c.ninput_edges)
+    w.push_back(prepared.mesh.source + ": " + std::to_string(prepared.num_edges()) +
+                " edges, under half the model's input size of " + std::to_string(c.ninput_edges) +
+                ": the model has not seen meshes this coarse, its answer may mean little");
+  return w;
+}
+}  // namespace
+
 std::vector<Classification> classify(MeshModel& model, const std::vector<std::string>& paths, int batch_size) {
   const NetConfig& c = model.net->config();
   GEOGRAD_CHECK(c.task == TaskKind::Classification, "this model segments meshes; use `geograd segment`");
@@ -19,7 +32,7 @@ std::vector<Classification> classify(MeshModel& model, const std::vector<std::st
   };
   const std::vector<Loaded> loaded = load_all<Loaded>(paths, [&](const std::string& path) {
     const mesh::PreparedMesh prepared = prepare_for(path, c);
-    return Loaded{make_input(prepared, model.stats), prepared.warnings};
+    return Loaded{make_input(prepared, model.stats), warnings_of(prepared, c)};
   });
   std::vector<const MeshInput*> ptrs;
   for (const Loaded& l : loaded) ptrs.push_back(&l.input);
@@ -39,7 +52,7 @@ Segmentation segment(MeshModel& model, const std::string& path) {
   s.path = path;
   s.vertices = prepared.mesh.vertices;
   s.faces = prepared.mesh.faces;
-  s.warnings = prepared.warnings;
+  s.warnings = warnings_of(prepared, c);
   s.edge_probabilities.assign(probs.data<float>(), probs.data<float>() + E * C);
   s.edge_labels.resize(E);
   for (int64_t e = 0; e < E; ++e) {
