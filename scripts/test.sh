@@ -15,7 +15,7 @@ case "${1:-}" in
     build="${BUILD_DIR:-$root/build-asan}"
     # -O1 -g and no -DNDEBUG: readable stack traces, GEOGRAD_ASSERT checked, tests still quick.
     config=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DGEOGRAD_SANITIZE=ON)
-    export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:check_initialization_order=1}"
+    export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:check_initialization_order=1:allocator_may_return_null=1}"
     export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
     ;;
   *) echo "usage: bash scripts/test.sh [--sanitize]" >&2; exit 2 ;;

@@ -2,9 +2,11 @@
 
 #include <cstdlib>
 #include <mutex>
-#include <new>
+#include <string>
 #include <unordered_map>
 #include <vector>
+
+#include "geograd/core/error.h"
 
 namespace geograd {
 namespace {
@@ -24,6 +26,7 @@ struct Cache {
   std::mutex mutex;
   std::unordered_map<size_t, std::vector<void*>> free_lists;
   AllocatorStats stats;
+  int64_t live_limit = -1;  // AllocationLimit's ceiling on live_bytes; -1: none
 };
 Cache& cache() {
   static Cache* c = new Cache;  // never destroyed: tensors may outlive static teardown
@@ -38,6 +41,9 @@ void* cached_alloc(size_t bytes) {
   Cache& c = cache();
   {
     std::lock_guard<std::mutex> lock(c.mutex);
+    GEOGRAD_CHECK(c.live_limit < 0 || c.stats.live_bytes + static_cast<int64_t>(cls) <= c.live_limit,
+                  "a tensor of ", bytes, " bytes would pass the allocation limit of ",
+                  c.live_limit - c.stats.live_bytes, " more bytes");
     c.stats.live_bytes += static_cast<int64_t>(cls);
     auto it = c.free_lists.find(cls);
     if (it != c.free_lists.end() && !it->second.empty()) {
@@ -50,7 +56,11 @@ void* cached_alloc(size_t bytes) {
     ++c.stats.system_allocs;
   }
   void* p = std::aligned_alloc(kAlign, cls);
-  if (!p) throw std::bad_alloc();
+  if (!p) {
+    std::lock_guard<std::mutex> lock(c.mutex);
+    c.stats.live_bytes -= static_cast<int64_t>(cls);
+    throw Error("out of memory: the system refused " + std::to_string(bytes) + " bytes for a tensor");
+  }
   return p;
 }
 
@@ -69,6 +79,19 @@ AllocatorStats allocator_stats() {
   Cache& c = cache();
   std::lock_guard<std::mutex> lock(c.mutex);
   return c.stats;
+}
+
+AllocationLimit::AllocationLimit(int64_t bytes) {
+  Cache& c = cache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  previous_ = c.live_limit;
+  c.live_limit = c.stats.live_bytes + bytes;
+}
+
+AllocationLimit::~AllocationLimit() {
+  Cache& c = cache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  c.live_limit = previous_;
 }
 
 void release_cached() {

@@ -104,3 +104,23 @@ TEST(Parallel, ResultsDoNotDependOnThreadCount) {
   // Sum is per-output serial, so this must hold bit for bit.
   EXPECT_EQ(0, std::memcmp(s1.raw_data(), s2.raw_data(), s1.nbytes()));
 }
+
+TEST(Allocator, ALimitBoundsWhatMayBeAllocatedWhileItLasts) {
+  {
+    const AllocationLimit limit(1 << 20);
+    const Tensor small = Tensor::zeros({1000});  // 4 KB: inside
+    EXPECT_THROW(Tensor::zeros({1 << 20}), Error);  // 4 MB: past it
+    const Tensor again = Tensor::zeros({1000});   // the refused one took nothing
+    try {
+      Tensor::zeros({1 << 20});
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("allocation limit"), std::string::npos) << e.what();
+    }
+  }
+  const Tensor big = Tensor::zeros({1 << 20});  // no limit once it is gone
+  EXPECT_EQ(big.numel(), 1 << 20);
+}
+
+TEST(Allocator, WhatTheSystemRefusesIsAnErrorNotBadAlloc) {
+  EXPECT_THROW(Tensor::empty({int64_t{1} << 60}), Error);
+}

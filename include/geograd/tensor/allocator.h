@@ -21,4 +21,20 @@ struct AllocatorStats {
 AllocatorStats allocator_stats();
 void release_cached();  // hand every parked block back to the system
 
+// While one exists, tensor memory may grow by at most `bytes` over what is live
+// when it is made; an allocation past that throws geograd::Error (so does one
+// the system refuses). A loader building a network from an untrusted file's
+// configuration bounds it by the weights the file holds, so no file can make it
+// allocate more than its own size.
+class AllocationLimit {
+ public:
+  explicit AllocationLimit(int64_t bytes);
+  ~AllocationLimit();
+  AllocationLimit(const AllocationLimit&) = delete;
+  AllocationLimit& operator=(const AllocationLimit&) = delete;
+
+ private:
+  int64_t previous_;
+};
+
 }  // namespace geograd
