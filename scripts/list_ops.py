@@ -6,8 +6,10 @@
                                                  <!-- ops:begin --> and <!-- ops:end -->
   python3 scripts/list_ops.py --check README.md  exit 1 if that text is stale
 
-Registered ops come from include/geograd/ops/ops.def (its "// header.h" comment
-lines name the header of the ops below them). For each op struct the script reads,
+Registered ops come from each layer's ops.def (include/geograd/ops/ops.def first,
+then include/geograd/*/ops.def; their "// header.h" comment lines name the header
+of the ops below them), each of which tests/ops/gradcheck_test.cpp must gather.
+For each op struct the script reads,
 from the header that defines it, the registry name, the shape comment above the
 struct and the public functions whose inline body uses it. Every other public
 function returning a Tensor in those headers (declared outside namespace ops) is
@@ -20,22 +22,33 @@ import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 INCLUDE = ROOT / "include" / "geograd"
-OPS_DEF = INCLUDE / "ops" / "ops.def"
+# ops/ first, then the upper layers' lists by folder name
+OPS_DEFS = sorted(INCLUDE.glob("*/ops.def"), key=lambda p: (p.parent.name != "ops", p.parent.name))
+GRADCHECK_TEST = ROOT / "tests" / "ops" / "gradcheck_test.cpp"
 BEGIN, END = "<!-- ops:begin -->", "<!-- ops:end -->"
 
 FUNC_RE = re.compile(r"^\s*(?:inline\s+)?(?:geograd::)?Tensor\s+(\w+)\s*\(")
 
 
+def def_names():
+    return [p.relative_to(ROOT / "include").as_posix() for p in OPS_DEFS]
+
+
 def read_registry():
-    """[(header section, struct name)] in ops.def order."""
-    entries, section = [], "?"
-    for line in OPS_DEF.read_text().splitlines():
-        line = line.strip()
-        m = re.fullmatch(r"GEOGRAD_OP\((\w+)\)", line)
-        if m:
-            entries.append((section, m.group(1)))
-        elif re.fullmatch(r"//\s*[\w/.]+", line):
-            section = line[2:].strip()
+    """[(header section, struct name)] in the order of OPS_DEFS and their lines."""
+    gathered = GRADCHECK_TEST.read_text()
+    entries = []
+    for path, name in zip(OPS_DEFS, def_names()):
+        if '#include "%s"' % name not in gathered:
+            sys.exit("list_ops.py: %s is not gathered by %s" % (name, GRADCHECK_TEST.relative_to(ROOT)))
+        section = "?"
+        for line in path.read_text().splitlines():
+            line = line.strip()
+            m = re.fullmatch(r"GEOGRAD_OP\((\w+)\)", line)
+            if m:
+                entries.append((section, m.group(1)))
+            elif re.fullmatch(r"//\s*[\w/.]+", line):
+                section = line[2:].strip()
     return entries
 
 
@@ -162,8 +175,9 @@ def render():
     if missing:
         sys.exit("list_ops.py: ops.def lists structs with no definition under include/: " + ", ".join(missing))
 
-    out = ["Registered differentiable ops (%d, from `include/geograd/ops/ops.def`; each has a"
-           " forward, a backward and a gradcheck case):" % len(registry), "",
+    out = ["Registered differentiable ops (%d, from each layer's ops.def: %s; each has a"
+           " forward, a backward and a gradcheck case):" % (len(registry), ", ".join("`include/%s`" % n for n in def_names())),
+           "",
            "| header | op | functions | shapes / notes |", "| --- | --- | --- | --- |"]
     for _, s in registry:
         header, name, comment = found[s]

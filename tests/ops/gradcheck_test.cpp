@@ -1,18 +1,37 @@
-// Finite-difference gradcheck for every op in the registry (ops.def). A registered
-// op without a case here fails RegistryIsCovered, so no op slips in untested.
+// Finite-difference gradcheck for every registered op (the ops.def of ops/, mesh/
+// and points/). A registered op without a case here fails RegistryIsCovered, so no
+// op slips in untested.
 // Composites are checked too, since a composite is only as right as its parts.
 #include <gtest/gtest.h>
 
+#include <iterator>
 #include <map>
 #include <set>
 
 #include "geograd/autograd/gradcheck.h"
 #include "geograd/core/random.h"
-#include "geograd/ops/registry.h"
+#include "geograd/mesh/mesh_conv.h"
+#include "geograd/mesh/mesh_pool.h"
+#include "geograd/ops/fused_linear_norm.h"
+#include "geograd/ops/ops.h"
+#include "geograd/points/edge_conv.h"
+#include "geograd/points/interpolate.h"
 #include "ops/gradcheck_cases.h"
 
 using namespace geograd;
 using namespace geograd::testing;
+
+namespace {
+// Each layer's list of the ops it registers (record() takes no other).
+constexpr const char* registered_op_names[] = {
+#define GEOGRAD_OP(T) ops::T::name,
+#include "geograd/ops/ops.def"
+#include "geograd/mesh/ops.def"
+#include "geograd/points/ops.def"
+#undef GEOGRAD_OP
+};
+constexpr size_t num_registered_ops = std::size(registered_op_names);
+}  // namespace
 
 TEST(Gradcheck, RegistryIsCovered) {
   std::set<std::string> cased;

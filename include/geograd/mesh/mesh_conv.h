@@ -22,7 +22,7 @@
 // on the thread count either -- except for a problem too small to split into
 // blocks (or, backward, a batch of one mesh), whose GEMMs kernels::gemm may
 // split across threads by itself.
-#include "geograd/ops/record.h"
+#include "geograd/mesh/op_registry.h"
 
 namespace geograd {
 namespace ops {

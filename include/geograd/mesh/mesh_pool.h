@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "geograd/mesh/mesh_topology.h"
-#include "geograd/ops/record.h"
+#include "geograd/mesh/op_registry.h"
 
 namespace geograd::mesh {
 

@@ -9,9 +9,10 @@
 //     Tensor forward(const Tensor& a, const Tensor& b);
 //     std::vector<Tensor> backward(const Tensor& g, Needs needs);   // one per input
 //   };
-// Every op must be listed in ops.def; record() refuses one that is not, so the
-// registry-driven gradcheck test sees every op. Forward must save its own output
-// only as out.detach() (the output owns the node: saving it attached is a cycle).
+// Every op must be listed in its layer's ops.def (ops/ops.def here, mesh/ops.def,
+// points/ops.def); record() refuses one that is not, so the gradcheck test, which
+// gathers those lists, sees every op. Forward must save its own output only as
+// out.detach() (the output owns the node: saving it attached is a cycle).
 #include <type_traits>
 #include <vector>
 
@@ -19,17 +20,23 @@
 #include "geograd/autograd/node.h"
 
 namespace geograd {
-namespace ops {
-#define GEOGRAD_OP(T) struct T;
-#include "geograd/ops/ops.def"
-#undef GEOGRAD_OP
-}  // namespace ops
-
 template <class Op> struct is_registered_op : std::false_type {};
-#define GEOGRAD_OP(T) template <> struct is_registered_op<ops::T> : std::true_type {};
+}  // namespace geograd
+
+// Registers op struct geograd::ops::T. A layer applies it to each line of its ops.def
+// in one header (at global scope), which its op headers include instead of this one.
+#define GEOGRAD_REGISTER_OP(T)    \
+  namespace geograd::ops {        \
+  struct T;                       \
+  }                               \
+  template <>                     \
+  struct geograd::is_registered_op<geograd::ops::T> : std::true_type {};
+
+#define GEOGRAD_OP(T) GEOGRAD_REGISTER_OP(T)
 #include "geograd/ops/ops.def"
 #undef GEOGRAD_OP
 
+namespace geograd {
 namespace detail {
 inline void attach(Tensor& out, std::shared_ptr<Node> node, std::vector<std::shared_ptr<TensorImpl>> inputs) {
   node->inputs = std::move(inputs);
@@ -44,7 +51,7 @@ inline std::shared_ptr<TensorImpl> tracked(const Tensor& t) {
 
 template <class Op, class... Ts>
 Tensor record(Op op, const Ts&... inputs) {
-  static_assert(is_registered_op<Op>::value, "list this op in geograd/ops/ops.def");
+  static_assert(is_registered_op<Op>::value, "list this op in its layer's ops.def");
   const bool track = grad_enabled() && ((inputs.defined() && inputs.requires_grad()) || ...);
   Tensor out = op.forward(inputs...);
   if (track) detail::attach(out, std::make_shared<OpNode<Op>>(std::move(op)), {detail::tracked(inputs)...});
@@ -54,7 +61,7 @@ Tensor record(Op op, const Ts&... inputs) {
 // For ops over a list of tensors (concat).
 template <class Op>
 Tensor record_list(Op op, const std::vector<Tensor>& inputs) {
-  static_assert(is_registered_op<Op>::value, "list this op in geograd/ops/ops.def");
+  static_assert(is_registered_op<Op>::value, "list this op in its layer's ops.def");
   bool track = false;
   if (grad_enabled())
     for (const auto& t : inputs) track = track || t.requires_grad();

@@ -14,7 +14,7 @@
 // entries from P and Q in backward. The split into linear() for P/Q (autograd handles the weight and X)
 // and one registered op for "BN + act + max over k" keeps the fused op small.
 #include "geograd/nn/norm.h"
-#include "geograd/ops/record.h"
+#include "geograd/points/op_registry.h"
 
 namespace geograd {
 namespace ops {

@@ -3,7 +3,7 @@
 // a finer one by inverse squared distance weighting of the 3 nearest coarse points.
 #include <vector>
 
-#include "geograd/ops/record.h"
+#include "geograd/points/op_registry.h"
 #include "geograd/points/knn.h"
 
 namespace geograd {
