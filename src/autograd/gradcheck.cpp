@@ -5,10 +5,22 @@
 
 #include "geograd/autograd/grad_mode.h"
 #include "geograd/core/random.h"
-#include "geograd/ops/elementwise.h"
-#include "geograd/ops/reduce.h"
 
 namespace geograd {
+namespace {
+// L = sum(w * out), as the ops mul then sum compute it: each product rounded, then
+// added in element order.
+double weighted_sum(const Tensor& out, const Tensor& w) {
+  const int64_t n = out.numel();
+  const double* po = out.data<double>();
+  const double* pw = w.data<double>();
+  std::vector<double> products(n);
+  for (int64_t i = 0; i < n; ++i) products[i] = po[i] * pw[i];
+  double sum = 0;
+  for (double p : products) sum += p;
+  return sum;
+}
+}  // namespace
 
 GradcheckResult gradcheck(const GradcheckFn& f, const std::vector<Tensor>& inputs, const GradcheckOptions& opt) {
   for (const Tensor& t : inputs)
@@ -23,12 +35,11 @@ GradcheckResult gradcheck(const GradcheckFn& f, const std::vector<Tensor>& input
     weights = Tensor::empty(probe.shape(), DType::F64);
     for (int64_t i = 0; i < weights.numel(); ++i) weights.data<double>()[i] = rng.uniform(0.5, 1.5);
   }
-  auto scalar = [&](const std::vector<Tensor>& in) { return sum(mul(f(in), weights)).item(); };
+  auto scalar = [&](const std::vector<Tensor>& in) { return weighted_sum(f(in), weights); };
 
   for (const Tensor& t : inputs)
     if (t.defined()) t.impl()->grad.reset();
-  Tensor loss = sum(mul(f(inputs), weights));
-  loss.backward();
+  f(inputs).backward(weights);  // dL/d out = w
 
   GradcheckResult res;
   NoGradGuard guard;
