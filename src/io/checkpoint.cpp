@@ -121,10 +121,10 @@ CheckpointInfo decode(std::map<std::string, std::string> meta, const std::string
 
 constexpr const char* kOptimizerPrefix = "optimizer.";
 
-void save_checkpoint(const std::string& path, const nn::Module& model, const CheckpointInfo& info,
-                     const std::map<std::string, Tensor>& optimizer_state) {
+void save_checkpoint(const std::string& path, const std::map<std::string, Tensor>& state,
+                     const CheckpointInfo& info, const std::map<std::string, Tensor>& optimizer_state) {
   TensorFile file;
-  file.tensors = model.state();
+  file.tensors = state;
   for (const auto& [name, t] : file.tensors)
     CHECKPOINT_CHECK(name.rfind(kOptimizerPrefix, 0) != 0, path, "model tensor '", name,
                      "' uses the prefix reserved for optimiser state");
@@ -133,7 +133,7 @@ void save_checkpoint(const std::string& path, const nn::Module& model, const Che
   write_safetensors(path, file);
 }
 
-CheckpointInfo load_checkpoint(const std::string& path, nn::Module& model,
+CheckpointInfo load_checkpoint(const std::string& path, std::map<std::string, Tensor>& state,
                                std::map<std::string, Tensor>* optimizer_state) {
   TensorFile file = read_safetensors(path);
   CheckpointInfo info = decode(std::move(file.metadata), path);
@@ -146,11 +146,7 @@ CheckpointInfo load_checkpoint(const std::string& path, nn::Module& model,
     if (optimizer_state) (*optimizer_state)[it->first.substr(prefix.size())] = it->second;
     it = file.tensors.erase(it);
   }
-  try {
-    model.load_state(file.tensors, /*strict=*/true);
-  } catch (const Error& e) {
-    throw IoError(path + ": " + e.what());
-  }
+  state = std::move(file.tensors);
   return info;
 }
 

@@ -9,6 +9,7 @@
 #include "geograd/core/build_info.h"
 #include "geograd/core/random.h"
 #include "geograd/io/safetensors.h"
+#include "geograd/nn/checkpoint.h"
 #include "geograd/nn/container.h"
 #include "geograd/nn/linear.h"
 #include "io/io_test_util.h"

@@ -9,6 +9,7 @@
 
 #include "geograd/core/build_info.h"
 #include "geograd/io/checkpoint.h"
+#include "geograd/nn/checkpoint.h"
 #include "geograd/nn/linear.h"
 #include "io/cli_fixture.h"
 
@@ -34,7 +35,7 @@ class Cli : public geograd::testing::CliFixture {
     info.architecture = "tiny";
     info.class_names = {"a", "b"};
     const std::string path = dir.file("net.safetensors");
-    io::save_checkpoint(path, net, info);
+    nn::save_checkpoint(path, net, info);
     return path;
   }
 };

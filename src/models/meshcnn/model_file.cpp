@@ -1,6 +1,7 @@
 #include "geograd/models/meshcnn/model_file.h"
 
 #include "geograd/core/error.h"
+#include "geograd/nn/checkpoint.h"
 
 namespace geograd::models::meshcnn {
 
@@ -13,7 +14,7 @@ void save_model(const std::string& path, const MeshModel& model, const std::map<
   info.normalization = {{"mean", {model.stats.mean.begin(), model.stats.mean.end()}},
                         {"std", {model.stats.std.begin(), model.stats.std.end()}}};
   for (const auto& [k, v] : extra) info.extra[k] = v;
-  io::save_checkpoint(path, *model.net, info, optimizer_state);
+  nn::save_checkpoint(path, *model.net, info, optimizer_state);
 }
 
 MeshModel load_model(const std::string& path, std::map<std::string, Tensor>* optimizer_state) {
@@ -39,7 +40,7 @@ MeshModel load_model(const std::string& path, std::map<std::string, Tensor>* opt
   m.stats.ninput_edges = config.ninput_edges;
   m.stats.mode = config.feature_mode;
   m.net = make_network(config);
-  m.info = io::load_checkpoint(path, *m.net, optimizer_state);
+  m.info = nn::load_checkpoint(path, *m.net, optimizer_state);
   m.class_names = info.class_names;
   return m;
 }

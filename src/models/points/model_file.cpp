@@ -1,6 +1,7 @@
 #include "geograd/models/points/model_file.h"
 
 #include "geograd/core/error.h"
+#include "geograd/nn/checkpoint.h"
 #include "geograd/models/points/config_json.h"
 
 namespace geograd::models::points {
@@ -15,7 +16,7 @@ void save_point_model(const std::string& path, const PointModel& model, const st
   info.extra["num_points"] = std::to_string(model.config.num_points);
   info.extra["task"] = model.config.task;
   for (const auto& [k, v] : extra) info.extra[k] = v;
-  io::save_checkpoint(path, *model.net, info, optimizer_state);
+  nn::save_checkpoint(path, *model.net, info, optimizer_state);
 }
 
 bool is_point_checkpoint(const std::string& path) {
@@ -38,7 +39,7 @@ PointModel load_point_model(const std::string& path, std::map<std::string, Tenso
   GEOGRAD_CHECK_AS(IoError, static_cast<int>(info.class_names.size()) == m.config.num_classes, path, ": ",
                    info.class_names.size(), " class names for ", m.config.num_classes, " classes");
   m.net = build(m.config);
-  m.info = io::load_checkpoint(path, *m.net, optimizer_state);
+  m.info = nn::load_checkpoint(path, *m.net, optimizer_state);
   m.class_names = info.class_names;
   const auto preset = info.extra.find("preset");
   if (preset != info.extra.end()) m.preset = preset->second;
