@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "geograd/ops/elementwise.h"
-#include "index_util.h"
+#include "geograd/ops/index_util.h"
 
 namespace geograd {
 namespace ops {

@@ -1,4 +1,4 @@
-#include "index_util.h"
+#include "geograd/ops/index_util.h"
 
 #include <algorithm>
 #include <cstring>

@@ -4,9 +4,9 @@
 #include <cstring>
 
 #include "geograd/core/parallel.h"
+#include "geograd/ops/index_util.h"
 #include "geograd/tensor/gemm_rows.h"
 #include "geograd/tensor/kernels.h"
-#include "index_util.h"
 
 namespace geograd::ops {
 

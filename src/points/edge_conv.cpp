@@ -2,9 +2,9 @@
 // the reference's unfused edge features.
 #include "geograd/points/edge_conv.h"
 
-#include "../ops/index_util.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/index.h"
+#include "geograd/ops/index_util.h"
 #include "geograd/ops/linalg.h"
 #include "geograd/ops/shape.h"
 

@@ -21,8 +21,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "../ops/index_util.h"
 #include "geograd/core/parallel.h"
+#include "geograd/ops/index_util.h"
 #include "geograd/points/edge_conv.h"
 
 namespace geograd::ops {

@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "geograd/core/parallel.h"
-#include "../ops/index_util.h"
+#include "geograd/ops/index_util.h"
 
 namespace geograd {
 namespace ops {

@@ -1,8 +1,9 @@
 #pragma once
-// Internal helpers of the index ops (index.cpp, neighbor_linear.cpp): index
-// validation, the CSR reverse index, and the two row kernels every gather/scatter
-// pair is made of. A tensor is viewed as (outer, rows, inner): rows are the
-// indexed dim, inner the contiguous run of elements copied or summed per row.
+// Helpers of the index ops (index.cpp, neighbor_linear.cpp) and of the point ops
+// built the same way (points/: edge_conv, interpolate): index validation, the CSR
+// reverse index, and the two row kernels every gather/scatter pair is made of. A
+// tensor is viewed as (outer, rows, inner): rows are the indexed dim, inner the
+// contiguous run of elements copied or summed per row. Not a user API (detail).
 #include <cstdint>
 #include <string>
 #include <vector>
