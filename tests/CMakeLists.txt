@@ -49,4 +49,10 @@ if(Python3_Interpreter_FOUND)
   # The accuracy jobs' runner, with a stand-in for the geograd binary.
   add_test(NAME scripts.accuracy_runs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/accuracy_runs_test.py)
   set_tests_properties(scripts.accuracy_runs PROPERTIES LABELS docs)
+  # The layer rule of the README's Layout section over include/ and src/, and the
+  # checker itself on made-up trees.
+  add_test(NAME scripts.layer_rule COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(scripts.layer_rule PROPERTIES LABELS docs)
+  add_test(NAME scripts.check_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_layers_test.py)
+  set_tests_properties(scripts.check_layers PROPERTIES LABELS docs)
 endif()
