@@ -28,13 +28,13 @@ std::string read_file_bytes(const std::string& path) {
 
 }  // namespace detail
 
-namespace {
-
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
+
+namespace {
 
 // Holds for every parser's output; the parsers report the precise location of a
 // violation themselves, this is the net under them.

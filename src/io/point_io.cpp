@@ -3,9 +3,7 @@
 #include "geograd/io/point_io.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <filesystem>
 
 #include "mesh_io_detail.h"
 #include "point_io_detail.h"
@@ -13,12 +11,6 @@
 namespace geograd::io {
 
 namespace {
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
 
 bool is_text_cloud(const std::string& ext) { return ext == ".xyz" || ext == ".txt" || ext == ".pts"; }
 

@@ -39,6 +39,13 @@ TEST(MeshIoRead, KnownExtensions) {
   for (const char* p : {"a.xyz", "obj", "a.obj.gz", "a."}) EXPECT_FALSE(is_mesh_file(p)) << p;
 }
 
+TEST(MeshIoRead, LowerExtension) {
+  EXPECT_EQ(lower_extension("dir.X/a.OBJ"), ".obj");
+  EXPECT_EQ(lower_extension("a.tar.XZ"), ".xz");
+  EXPECT_EQ(lower_extension("dir.x/noext"), "");
+  EXPECT_EQ(lower_extension(".hidden"), "");
+}
+
 TEST(MeshIoRead, ExtensionIsCaseInsensitive) {
   const std::string path = temp_path("TET.OBJ");
   std::filesystem::copy_file(mesh_fixture("tetrahedron.obj"), path, std::filesystem::copy_options::overwrite_existing);

@@ -60,6 +60,8 @@ struct MeshReadOptions {
   PolygonPolicy polygons = PolygonPolicy::Reject;
 };
 
+// The extension with its dot, lower-cased: ".obj" for "a/B.OBJ" ("" without one).
+std::string lower_extension(const std::string& path);
 // True for the extensions the readers know: .obj .off .ply .stl, any case.
 bool is_mesh_file(const std::string& path);
 

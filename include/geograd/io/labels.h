@@ -1,0 +1,27 @@
+#pragma once
+// MeshCNN's per-edge label files, one line per edge in MeshCNN's edge order:
+//   .eseg   one hard label per line, as a whole number (the segmentation sets
+//           number their classes from 1; readers subtract the dataset's offset);
+//   .seseg  one row of per-class fractions per line (soft labels).
+// Errors are geograd::IoError naming the file (and the line or edge).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace geograd::io {
+
+// Every whole number of a label file as written, one or more per line (.eseg
+// files and a dataset's classes.txt).
+std::vector<int64_t> read_label_values(const std::string& path);
+// Hard labels minus `offset`; each must land in [0, num_classes).
+std::vector<int32_t> read_eseg(const std::string& path, int32_t offset, int64_t num_classes);
+// Soft labels as stored: E rows of `columns` fractions (E x columns, row-major).
+std::vector<float> read_seseg(const std::string& path, int64_t& columns);
+
+// One line per edge: label_names[label] (the values as the training data wrote
+// them), written atomically.
+void write_eseg(const std::string& path, const std::vector<int32_t>& labels, const std::vector<std::string>& label_names);
+// fractions: E x columns, one row per line with six decimals as MeshCNN writes them.
+void write_seseg(const std::string& path, const std::vector<float>& fractions, int64_t columns);
+
+}  // namespace geograd::io

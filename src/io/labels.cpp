@@ -1,0 +1,93 @@
+// Reading and writing MeshCNN's .eseg and .seseg label files (labels.h).
+#include "geograd/io/labels.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "geograd/io/atomic_file.h"
+#include "mesh_io_detail.h"
+
+namespace geograd::io {
+
+using detail::fail;
+
+std::vector<int64_t> read_label_values(const std::string& path) {
+  const std::string bytes = detail::read_file_bytes(path);
+  detail::LineReader lines(bytes);
+  std::string_view line, tok;
+  std::vector<int64_t> out;
+  while (lines.next(line)) {
+    while (detail::next_token(line, tok)) {
+      double v = 0;
+      if (!detail::parse_double(tok, v) || v != std::floor(v) || std::fabs(v) > 2e9) {
+        fail(path, "line ", lines.number(), ": '", tok, "' is not a whole-number label");
+      }
+      out.push_back(static_cast<int64_t>(v));
+    }
+  }
+  return out;
+}
+
+std::vector<int32_t> read_eseg(const std::string& path, int32_t offset, int64_t num_classes) {
+  std::vector<int32_t> out;
+  for (int64_t v : read_label_values(path)) {
+    const int64_t label = v - offset;
+    if (label < 0 || label >= num_classes) {
+      fail(path, "edge ", out.size(), ": label ", v, " is outside the ", num_classes, " classes starting at ", offset);
+    }
+    out.push_back(static_cast<int32_t>(label));
+  }
+  return out;
+}
+
+std::vector<float> read_seseg(const std::string& path, int64_t& columns) {
+  const std::string bytes = detail::read_file_bytes(path);
+  detail::LineReader lines(bytes);
+  std::string_view line, tok;
+  std::vector<float> out;
+  columns = -1;
+  while (lines.next(line)) {
+    int64_t n = 0;
+    while (detail::next_token(line, tok)) {
+      double v = 0;
+      if (!detail::parse_double(tok, v) || !std::isfinite(v)) {
+        fail(path, "line ", lines.number(), ": '", tok, "' is not a number");
+      }
+      out.push_back(static_cast<float>(v));
+      ++n;
+    }
+    if (n == 0) continue;
+    if (columns < 0) columns = n;
+    if (n != columns) fail(path, "line ", lines.number(), ": ", n, " values, earlier lines have ", columns);
+  }
+  if (columns < 0) fail(path, "has no labels");
+  return out;
+}
+
+void write_eseg(const std::string& path, const std::vector<int32_t>& labels,
+                const std::vector<std::string>& label_names) {
+  std::string lines;
+  for (size_t e = 0; e < labels.size(); ++e) {
+    if (labels[e] < 0 || static_cast<size_t>(labels[e]) >= label_names.size()) {
+      fail(path, "edge ", e, ": label ", labels[e], " has no name (", label_names.size(), " classes)");
+    }
+    lines += label_names[labels[e]] + "\n";
+  }
+  write_file_atomically(path, lines);
+}
+
+void write_seseg(const std::string& path, const std::vector<float>& fractions, int64_t columns) {
+  if (columns <= 0 || fractions.size() % static_cast<size_t>(columns) != 0) {
+    fail(path, fractions.size(), " fractions do not make rows of ", columns, " columns");
+  }
+  std::string lines;
+  char number[32];
+  for (size_t i = 0; i < fractions.size(); ++i) {
+    std::snprintf(number, sizeof number, "%f", static_cast<double>(fractions[i]));
+    lines += number;
+    lines += (i + 1) % static_cast<size_t>(columns) == 0 ? '\n' : ' ';
+  }
+  write_file_atomically(path, lines);
+}
+
+}  // namespace geograd::io
