@@ -11,10 +11,10 @@
 
 #include "bench_util.h"
 #include "geograd/autograd/grad_mode.h"
-#include "geograd/mesh/dataset.h"
 #include "geograd/mesh/mesh_conv.h"
 #include "geograd/mesh/mesh_unpool.h"
 #include "geograd/mesh/meshcnn_prepare.h"
+#include "geograd/models/dataset.h"
 
 namespace {
 
@@ -33,10 +33,10 @@ struct Levels {
 const Levels& human_levels() {
   static const Levels levels = [] {
     Levels l;
-    const mesh::MeshDataset d =
-        mesh::list_segmentation(std::string(GEOGRAD_SHARED_DATA) + "/human_seg", "train");
+    const models::Dataset d =
+        models::list_segmentation(std::string(GEOGRAD_SHARED_DATA) + "/human_seg", "train");
     std::vector<mesh::MeshTopology> level;
-    for (int64_t b = 0; b < kBatch; ++b) level.push_back(mesh::make_topology(mesh::prepare_mesh(d.samples[b].mesh_path).mesh));
+    for (int64_t b = 0; b < kBatch; ++b) level.push_back(mesh::make_topology(mesh::prepare_mesh(d.samples[b].path).mesh));
     manual_seed(3);
     for (int i = 0; i < 4; ++i) {
       l.meshes.push_back(level);

@@ -34,10 +34,10 @@ struct Workload {
     const Preset& p = find_preset(preset);
     net = p.net;
     recipe = p.recipe;
-    const mesh::MeshDataset d = net.task == TaskKind::Classification ? mesh::list_classification(root, "train")
-                                                                      : mesh::list_segmentation(root, "train");
+    const models::Dataset d = net.task == TaskKind::Classification ? models::list_classification(root, "train")
+                                                                    : models::list_segmentation(root, "train");
     net.nclasses = d.num_classes();
-    for (int i = 0; i < batch; ++i) paths.push_back(d.samples[i * (d.samples.size() / batch)].mesh_path);
+    for (int i = 0; i < batch; ++i) paths.push_back(d.samples[i * (d.samples.size() / batch)].path);
     stats = mesh::compute_feature_stats(paths, net.ninput_edges, net.feature_mode);
     for (const std::string& path : paths) inputs.push_back(prepare_input(path, net, stats));
     for (int i = 0; i < batch; ++i) {

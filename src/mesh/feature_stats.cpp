@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "for_each_mesh.h"
 #include "geograd/core/error.h"
+#include "geograd/core/parallel.h"
 #include "geograd/mesh/meshcnn_prepare.h"
 
 namespace geograd::mesh {
@@ -38,23 +38,21 @@ void padded_mean_std(const std::vector<double>& features, int64_t ninput_edges, 
   }
 }
 
-FeatureStats compute_feature_stats(const std::vector<std::string>& paths, int64_t ninput_edges, FeatureMode mode) {
-  GEOGRAD_CHECK(!paths.empty(), "feature statistics need at least one training mesh");
-  std::vector<double> per_mesh(2 * C * paths.size());
-  PrepareOptions options;
-  options.mode = mode;
-  detail::for_each_mesh(static_cast<int64_t>(paths.size()), [&](int64_t i) {
-    const PreparedMesh p = prepare_mesh(paths[i], options);
-    padded_mean_std(p.features, ninput_edges, paths[i], &per_mesh[2 * C * i], &per_mesh[2 * C * i + C]);
-  });
+FeatureStats feature_stats(const std::vector<std::vector<double>>& features, const std::vector<std::string>& sources,
+                           int64_t ninput_edges, FeatureMode mode) {
+  GEOGRAD_CHECK(!features.empty(), "feature statistics need at least one training mesh");
+  GEOGRAD_CHECK(features.size() == sources.size(), "feature_stats: ", features.size(), " meshes but ",
+                sources.size(), " names");
   FeatureStats s;
   s.ninput_edges = ninput_edges;
-  s.meshes = static_cast<int64_t>(paths.size());
+  s.meshes = static_cast<int64_t>(features.size());
   s.mode = mode;
-  for (size_t i = 0; i < paths.size(); ++i) {  // in file order: the sum does not depend on threads
+  double mean[C], std[C];
+  for (size_t i = 0; i < features.size(); ++i) {
+    padded_mean_std(features[i], ninput_edges, sources[i], mean, std);
     for (int c = 0; c < C; ++c) {
-      s.mean[c] += per_mesh[2 * C * i + c];
-      s.std[c] += per_mesh[2 * C * i + C + c];
+      s.mean[c] += mean[c];
+      s.std[c] += std[c];
     }
   }
   for (int c = 0; c < C; ++c) {
@@ -62,6 +60,15 @@ FeatureStats compute_feature_stats(const std::vector<std::string>& paths, int64_
     s.std[c] /= static_cast<double>(s.meshes);
   }
   return s;
+}
+
+FeatureStats compute_feature_stats(const std::vector<std::string>& paths, int64_t ninput_edges, FeatureMode mode) {
+  std::vector<std::vector<double>> features(paths.size());
+  PrepareOptions options;
+  options.mode = mode;
+  parallel_for_each(static_cast<int64_t>(paths.size()),
+                    [&](int64_t i) { features[i] = prepare_mesh(paths[i], options).features; });
+  return feature_stats(features, paths, ninput_edges, mode);
 }
 
 std::vector<float> normalize_features(const std::vector<double>& features, const FeatureStats& stats,

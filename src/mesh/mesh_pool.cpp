@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "for_each_mesh.h"
+#include "geograd/core/parallel.h"
 #include "mesh_collapse.h"
 
 namespace geograd::mesh {
@@ -72,7 +72,7 @@ PoolResult mesh_pool(const Tensor& x, const std::vector<MeshTopology>& meshes, i
   dispatch_floating(x.dtype(), "mesh_pool", [&](auto zero) {
     using T = decltype(zero);
     const T* px = x.data<T>();
-    detail::for_each_mesh(B, [&](int64_t b) {
+    parallel_for_each(B, [&](int64_t b) {
       const MeshTopology& in = meshes[b];
       const std::vector<int32_t> order = priority_order(px + b * E * C, in.num_edges(), C, in);
       detail::PooledMesh p = detail::pool_one_mesh(in, order, target, options.mode, b);

@@ -5,8 +5,8 @@
 #include <cstdio>
 
 #include "geograd/core/parallel.h"
-#include "geograd/mesh/dataset.h"
 #include "geograd/mesh/feature_stats.h"
+#include "geograd/models/dataset.h"
 #include "mesh/mesh_fixtures.h"
 
 namespace geograd::mesh {
@@ -45,9 +45,9 @@ TEST(FeatureStats, NormalisedPaddingIsMinusMeanOverStd) {
   expect_error<Error>([&] { normalize_features({3, 4, 5, 6, 7}, s, "m"); }, {"channel 2 has std 0"});
 }
 
-std::vector<std::string> paths(const MeshDataset& d) {
+std::vector<std::string> paths(const models::Dataset& d) {
   std::vector<std::string> out;
-  for (const MeshSample& s : d.samples) out.push_back(s.mesh_path);
+  for (const models::Sample& s : d.samples) out.push_back(s.path);
   return out;
 }
 
@@ -69,7 +69,7 @@ void expect_stats(const FeatureStats& s, const std::array<double, 5>& mean, cons
 TEST(FeatureStats, HumanSegTrainMatchesTheReferenceCache) {
   const std::string root = shared_dataset("human_seg");
   if (root.empty()) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;
-  const FeatureStats s = compute_feature_stats(paths(list_segmentation(root, "train")), 2280);
+  const FeatureStats s = compute_feature_stats(paths(models::list_segmentation(root, "train")), 2280);
   EXPECT_EQ(s.meshes, 381);
   expect_stats(s, {1.67182, 1.37970, 1.48224, 0.81004, 1.16535}, {0.21194, 0.21440, 0.22720, 0.55405, 0.79802},
                1e-5);
@@ -78,7 +78,7 @@ TEST(FeatureStats, HumanSegTrainMatchesTheReferenceCache) {
 TEST(FeatureStats, CosegAliensTrainMatchesTheReferenceCache) {
   const std::string root = shared_dataset("coseg_aliens");
   if (root.empty()) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;
-  const FeatureStats s = compute_feature_stats(paths(list_segmentation(root, "train")), 2280);
+  const FeatureStats s = compute_feature_stats(paths(models::list_segmentation(root, "train")), 2280);
   EXPECT_EQ(s.meshes, 169);
   expect_stats(s, {2.37236, 0.88538, 1.35759, 0.86048, 1.97714}, {0.46377, 0.47940, 0.58113, 2.54451, 5.14603},
                1e-5);
@@ -88,7 +88,7 @@ TEST(FeatureStats, CosegAliensTrainMatchesTheReferenceCache) {
 TEST(FeatureStats, Shrec16TrainIsCloseToTheComputedValues) {
   const std::string root = shared_dataset("shrec_16");
   if (root.empty()) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;
-  const FeatureStats s = compute_feature_stats(paths(list_classification(root, "train")), 750);
+  const FeatureStats s = compute_feature_stats(paths(models::list_classification(root, "train")), 750);
   EXPECT_EQ(s.meshes, 480);
   expect_stats(s, {1.5776, 1.3878, 1.4974, 0.8079, 1.1408}, {0.0072, 0.1182, 0.1128, 0.5418, 0.7525}, 6e-5);
 }
@@ -96,7 +96,7 @@ TEST(FeatureStats, Shrec16TrainIsCloseToTheComputedValues) {
 TEST(FeatureStats, SameResultAtAnyThreadCount) {
   const std::string root = shared_dataset("coseg_aliens");
   if (root.empty()) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;
-  std::vector<std::string> some = paths(list_segmentation(root, "test"));
+  std::vector<std::string> some = paths(models::list_segmentation(root, "test"));
   const int before = num_threads();
   set_num_threads(1);
   const FeatureStats one = compute_feature_stats(some, 2280, FeatureMode::Exact);

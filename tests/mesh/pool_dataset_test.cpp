@@ -12,9 +12,9 @@
 
 #include <chrono>
 
-#include "geograd/mesh/dataset.h"
 #include "geograd/mesh/meshcnn_prepare.h"
 #include "geograd/mesh/mesh_unpool.h"
+#include "geograd/models/dataset.h"
 #include "mesh/mesh_fixtures.h"
 #include "mesh/pool_fixtures.h"
 
@@ -34,9 +34,9 @@ struct Dataset {
 std::vector<std::string> mesh_paths(const Dataset& d, const std::string& root) {
   std::vector<std::string> paths;
   for (const char* split : {"train", "test"}) {
-    const mesh::MeshDataset set =
-        d.segmentation ? mesh::list_segmentation(root, split) : mesh::list_classification(root, split);
-    for (const mesh::MeshSample& s : set.samples) paths.push_back(s.mesh_path);
+    const models::Dataset set =
+        d.segmentation ? models::list_segmentation(root, split) : models::list_classification(root, split);
+    for (const models::Sample& s : set.samples) paths.push_back(s.path);
   }
   return paths;
 }

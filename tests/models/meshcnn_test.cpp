@@ -31,20 +31,20 @@ NetConfig small_classifier(int64_t nclasses) {
   return c;
 }
 
-std::vector<std::string> first_meshes(const mesh::MeshDataset& d, size_t n) {
+std::vector<std::string> first_meshes(const models::Dataset& d, size_t n) {
   std::vector<std::string> p;
-  for (size_t i = 0; i < n && i < d.samples.size(); ++i) p.push_back(d.samples[i].mesh_path);
+  for (size_t i = 0; i < n && i < d.samples.size(); ++i) p.push_back(d.samples[i].path);
   return p;
 }
 
 // The first n shipped SHREC training meshes, the small classifier and their statistics.
 struct FewMeshes {
-  mesh::MeshDataset listing;
+  models::Dataset listing;
   NetConfig net;
   mesh::FeatureStats stats;
 };
 FewMeshes few_shrec_meshes(size_t n) {
-  FewMeshes f{mesh::list_classification(kShrec, "train"), small_classifier(6), {}};
+  FewMeshes f{models::list_classification(kShrec, "train"), small_classifier(6), {}};
   f.listing.samples.resize(n);
   f.stats = mesh::compute_feature_stats(first_meshes(f.listing, n), f.net.ninput_edges);
   return f;
@@ -124,7 +124,7 @@ TEST(MeshCnnConfig, PresetsFollowTheReferenceTrainScripts) {
 }
 
 TEST(MeshCnnClassifier, ForwardShapeAndEveryParameterGetsAGradient) {
-  const mesh::MeshDataset d = mesh::list_classification(kShrec, "train");
+  const models::Dataset d = models::list_classification(kShrec, "train");
   NetConfig c = small_classifier(d.num_classes());
   const mesh::FeatureStats stats = mesh::compute_feature_stats(first_meshes(d, 8), c.ninput_edges);
   manual_seed(1);
@@ -146,7 +146,7 @@ TEST(MeshCnnClassifier, ForwardShapeAndEveryParameterGetsAGradient) {
 
 TEST(MeshCnnModelFile, SaveLoadGivesTheSamePredictions) {
   std::filesystem::create_directories(kOut);
-  const mesh::MeshDataset d = mesh::list_classification(kShrec, "test");
+  const models::Dataset d = models::list_classification(kShrec, "test");
   MeshModel model;
   NetConfig c = small_classifier(d.num_classes());
   model.stats = mesh::compute_feature_stats(first_meshes(d, 4), c.ninput_edges);
@@ -170,7 +170,7 @@ TEST(MeshCnnModelFile, SaveLoadGivesTheSamePredictions) {
 }
 
 TEST(MeshCnnSegmenter, OutputsOneRowPerPaddedEdge) {
-  const mesh::MeshDataset d = mesh::list_segmentation(kHuman, "test");
+  const models::Dataset d = models::list_segmentation(kHuman, "test");
   NetConfig c = find_preset("human_seg").net;
   c.ncf = {8, 16, 16, 16};
   c.resblocks = 1;
@@ -178,7 +178,7 @@ TEST(MeshCnnSegmenter, OutputsOneRowPerPaddedEdge) {
   const mesh::FeatureStats stats = mesh::compute_feature_stats(first_meshes(d, 2), c.ninput_edges);
   manual_seed(3);
   MeshSegmenter net(c);
-  MeshInput in = prepare_input(d.samples[0].mesh_path, c, stats);
+  MeshInput in = prepare_input(d.samples[0].path, c, stats);
   const MeshBatch batch = make_batch({&in}, c.ninput_edges);
   const Tensor out = net.forward(batch.x, batch.meshes);
   EXPECT_EQ(out.shape(), (Shape{1, c.ninput_edges, c.nclasses}));
@@ -237,7 +237,7 @@ TEST(MeshCnnTraining, LearnsTheShippedSubset) {
                                train::metrics_path(req.out_path), train::curves_path(req.out_path)})
     EXPECT_TRUE(std::filesystem::exists(p)) << p;
   MeshModel best = load_model(req.out_path);
-  const MeshSplit test(mesh::list_classification(kShrec, "test"), best.net->config(), best.stats);
+  const MeshSplit test(models::list_classification(kShrec, "test"), best.net->config(), best.stats);
   const EvalResult r = evaluate(*best.net, test, 16);
   EXPECT_DOUBLE_EQ(r.accuracy, s.best_accuracy);
   // Per file: the truth of each mesh, and the predictions add up to the accuracy.
@@ -280,7 +280,7 @@ TEST(MeshCnnTraining, SegmentationLearnsTheShippedSubset) {
   EXPECT_EQ(best.net->config().norm, NormKind::Instance);
   EXPECT_EQ(best.net->config().ncf, (std::vector<int64_t>{8, 12, 20}));
   EXPECT_EQ(best.net->config().feature_mode, mesh::FeatureMode::Exact);
-  const mesh::MeshDataset train_list = mesh::list_segmentation(kHuman, "train");
+  const models::Dataset train_list = models::list_segmentation(kHuman, "train");
   const mesh::FeatureStats parity = mesh::compute_feature_stats(first_meshes(train_list, 12), 2280);
   EXPECT_GT(std::abs(best.stats.mean[0] - parity.mean[0]), 0.05);  // the dihedral angle, flattened by parity's epsilon
   const MeshSplit test(list_split(best.net->config(), kHuman, "test", kOut), best.net->config(), best.stats);
@@ -349,10 +349,26 @@ TEST(MeshCnnTraining, ResumeContinuesBitForBit) {
 TEST(MeshCnnData, RepairSummaryCountsAndQuotesTheRepairedMeshes) {
   auto [few, net, stats] = few_shrec_meshes(4);
   EXPECT_EQ(MeshSplit(few, net, stats).repair_summary(), "");
-  few.samples[2].mesh_path = std::string(GEOGRAD_TEST_DATA) + "/mesh/nonmanifold_edge.obj";
+  few.samples[2].path = std::string(GEOGRAD_TEST_DATA) + "/mesh/nonmanifold_edge.obj";
   const std::string summary = MeshSplit(few, net, stats).repair_summary();
   EXPECT_NE(summary.find("1 of 4 meshes were repaired"), std::string::npos) << summary;
   EXPECT_NE(summary.find("nonmanifold_edge.obj: dropped 1 face"), std::string::npos) << summary;
+}
+
+// A training split takes its statistics from the features it prepares: the
+// values compute_feature_stats reads from the files, to the last bit, and the
+// inputs a split given those statistics builds.
+TEST(MeshCnnData, TrainingSplitStatisticsAreThoseOfItsFiles) {
+  const auto [few, net, stats] = few_shrec_meshes(5);
+  const MeshSplit own(few, net);
+  for (int c = 0; c < mesh::kEdgeFeatureChannels; ++c) {
+    EXPECT_EQ(own.stats().mean[c], stats.mean[c]) << c;
+    EXPECT_EQ(own.stats().std[c], stats.std[c]) << c;
+  }
+  EXPECT_EQ(own.stats().meshes, 5);
+  EXPECT_EQ(own.stats().ninput_edges, net.ninput_edges);
+  const MeshSplit given(few, net, stats);
+  for (int64_t i = 0; i < own.size(); ++i) EXPECT_EQ(own[i].clean.features, given[i].clean.features) << i;
 }
 
 TEST(MeshCnnData, VariantsBuiltUpFrontAreTheOnesBuiltOnFirstUse) {

@@ -34,8 +34,8 @@ void write_text(const std::string& path, const std::string& text) { std::ofstrea
 }  // namespace
 
 TEST(PointData, ListsShrecMiniInMeshCnnLayout) {
-  const mesh::MeshDataset train = list_point_split(kShrec, "train", "cls");
-  const mesh::MeshDataset test = list_point_split(kShrec, "test", "cls");
+  const models::Dataset train = models::list_point_split(kShrec, "train", "cls");
+  const models::Dataset test = models::list_point_split(kShrec, "test", "cls");
   EXPECT_EQ(train.classes, (std::vector<std::string>{"alien", "glasses", "hand", "octopus", "pliers", "shark"}));
   EXPECT_EQ(train.samples.size(), 96u);
   EXPECT_EQ(test.samples.size(), 24u);
@@ -51,8 +51,8 @@ TEST(PointData, FlatClassFoldersSplitEveryFifthFileToTest) {
     std::filesystem::create_directories(dir.path() / c);
     for (int i = 0; i < 7; ++i) write_text((dir.path() / c / (std::string(c) + std::to_string(i) + ".txt")).string(), "0,0,0\n");
   }
-  const mesh::MeshDataset train = list_point_split(dir.path().string(), "train", "cls");
-  const mesh::MeshDataset test = list_point_split(dir.path().string(), "test", "cls");
+  const models::Dataset train = models::list_point_split(dir.path().string(), "train", "cls");
+  const models::Dataset test = models::list_point_split(dir.path().string(), "test", "cls");
   EXPECT_EQ(train.classes, (std::vector<std::string>{"a", "b"}));
   ASSERT_EQ(test.samples.size(), 2u);  // position 4 of each class's 7 files
   EXPECT_EQ(test.samples[0].name, "a4");
@@ -72,48 +72,49 @@ TEST(PointData, ModelNetSplitListsDefineClassesLabelsAndFiles) {
   write_text((dir.path() / "modelnet10_shape_names.txt").string(), "night_stand\r\nbed\r\nsofa\r\n");
   write_text((dir.path() / "modelnet10_train.txt").string(), "night_stand_0002\nbed_0003\nnight_stand_0001\n\n");
   write_text((dir.path() / "modelnet10_test.txt").string(), "bed_0005\n");
-  const mesh::MeshDataset train = list_point_split(dir.path().string(), "train", "cls");
-  const mesh::MeshDataset test = list_point_split(dir.path().string(), "test", "cls");
+  const models::Dataset train = models::list_point_split(dir.path().string(), "train", "cls");
+  const models::Dataset test = models::list_point_split(dir.path().string(), "test", "cls");
   EXPECT_EQ(train.classes, (std::vector<std::string>{"night_stand", "bed", "sofa"}));
   EXPECT_EQ(test.classes, train.classes);
   ASSERT_EQ(train.samples.size(), 3u);
   EXPECT_EQ(train.samples[0].name, "night_stand_0002");
   EXPECT_EQ(train.samples[0].label, 0);
   EXPECT_EQ(train.samples[1].label, 1);
-  EXPECT_EQ(train.samples[2].mesh_path, (dir.path() / "night_stand" / "night_stand_0001.txt").string());
+  EXPECT_EQ(train.samples[2].path, (dir.path() / "night_stand" / "night_stand_0001.txt").string());
   ASSERT_EQ(test.samples.size(), 1u);  // bed_0004 is in neither list
   EXPECT_EQ(test.samples[0].name, "bed_0005");
   EXPECT_EQ(test.samples[0].label, 1);
 
   write_text((dir.path() / "modelnet10_test.txt").string(), "bed_0005\nbed_0009\n");
-  expect_io_error([&] { list_point_split(dir.path().string(), "test", "cls"); },
+  expect_io_error([&] { models::list_point_split(dir.path().string(), "test", "cls"); },
                   {"modelnet10_test.txt line 2", "bed_0009.txt is missing"});
   write_text((dir.path() / "modelnet10_test.txt").string(), "chair_0001\n");
-  expect_io_error([&] { list_point_split(dir.path().string(), "test", "cls"); },
+  expect_io_error([&] { models::list_point_split(dir.path().string(), "test", "cls"); },
                   {"modelnet10_test.txt line 1", "'chair_0001' is not <class>_<id>"});
   for (const char* f : {"modelnet40_shape_names.txt", "modelnet40_train.txt", "modelnet40_test.txt"})
     write_text((dir.path() / f).string(), "bed\n");
-  expect_io_error([&] { list_point_split(dir.path().string(), "train", "cls"); },
+  expect_io_error([&] { models::list_point_split(dir.path().string(), "train", "cls"); },
                   {"2 sets of split lists", "modelnet10_*", "modelnet40_*"});
 }
 
 TEST(PointData, ModelNetSubsetFollowsItsListsAndNamesTheMissingTestShape) {
   const std::string root = std::string(GEOGRAD_SHARED_DATA) + "/modelnet40_normal_resampled_subset";
   if (!std::filesystem::is_directory(root)) GTEST_SKIP() << root << " is not staged";
-  const mesh::MeshDataset train = list_point_split(root, "train", "cls");
+  const models::Dataset train = models::list_point_split(root, "train", "cls");
   EXPECT_EQ(train.classes.size(), 40u);  // "door" has no folder, yet keeps its label
   EXPECT_EQ(train.classes[13], "door");
   EXPECT_EQ(train.samples.size(), 113u);
-  const PointExample ex = load_cloud(train.samples.front().mesh_path, options(1024));
+  const PointExample ex = load_cloud(train.samples.front().path, options(1024));
   EXPECT_EQ(ex.xyz.size(), 3u * 1024);
   EXPECT_EQ(ex.normals.size(), 3u * 1024);  // the x,y,z,nx,ny,nz rows carry normals
   // The subset's cut-down test list names one shape it does not hold.
-  expect_io_error([&] { list_point_split(root, "test", "cls"); }, {"modelnet40_test.txt line 1", "airplane_0627"});
+  expect_io_error([&] { models::list_point_split(root, "test", "cls"); },
+                  {"modelnet40_test.txt line 1", "airplane_0627"});
 }
 
 TEST(PointData, MeshSamplingIsDeterministicPerFileAndNormalised) {
-  const mesh::MeshDataset train = list_point_split(kShrec, "train", "cls");
-  const std::string path = train.samples[3].mesh_path;
+  const models::Dataset train = models::list_point_split(kShrec, "train", "cls");
+  const std::string path = train.samples[3].path;
   const PointExample a = load_cloud(path, options(512, 1)), b = load_cloud(path, options(512, 1));
   const PointExample c = load_cloud(path, options(512, 2));
   EXPECT_EQ(a.xyz, b.xyz);
@@ -128,17 +129,17 @@ TEST(PointData, MeshSamplingIsDeterministicPerFileAndNormalised) {
   for (double v : centroid) EXPECT_NEAR(v, 0, 1e-5);
   EXPECT_NEAR(rmax, 1, 1e-5);
   // The seed depends on the file name, not on where the file sits in a listing.
-  EXPECT_NE(load_cloud(train.samples[4].mesh_path, options(512, 1)).xyz, a.xyz);
+  EXPECT_NE(load_cloud(train.samples[4].path, options(512, 1)).xyz, a.xyz);
   EXPECT_NE(file_seed(1, "T1"), file_seed(1, "T2"));
 }
 
 TEST(PointData, SplitLoadsEveryFileOnceWithLabels) {
-  const mesh::MeshDataset test = list_point_split(kShrec, "test", "cls");
+  const models::Dataset test = models::list_point_split(kShrec, "test", "cls");
   const std::vector<PointExample> clouds = load_split(test, "cls", options(64, 5));
   ASSERT_EQ(clouds.size(), 24u);
   for (size_t i = 0; i < clouds.size(); ++i) {
     EXPECT_EQ(clouds[i].label, test.samples[i].label);
-    EXPECT_EQ(clouds[i].xyz, load_cloud(test.samples[i].mesh_path, options(64, 5)).xyz) << i;
+    EXPECT_EQ(clouds[i].xyz, load_cloud(test.samples[i].path, options(64, 5)).xyz) << i;
   }
 }
 
@@ -174,7 +175,7 @@ TEST(PointData, PointsTakeTheLabelOfTheFaceTheyLieOn) {
 }
 
 TEST(PointData, HumanSegMiniCarriesLabelsOfEveryPart) {
-  const mesh::MeshDataset test = list_point_split(kHuman, "test", "seg");
+  const models::Dataset test = models::list_point_split(kHuman, "test", "seg");
   ASSERT_EQ(test.samples.size(), 4u);
   EXPECT_EQ(test.num_classes(), 8);
   const std::vector<PointExample> clouds = load_split(test, "seg", options(2048, 0));

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <algorithm>
 #include <cstdlib>
+#include <exception>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -45,6 +47,26 @@ void parallel_for(int64_t n, int64_t grain, const Body& body) {
   }
 #endif
   body(int64_t{0}, n);
+}
+
+// Calls body(i) for every item i in [0, n), one item per task. An exception must
+// not escape an OpenMP region (it would end the process), so each item's is
+// caught and the one from the lowest index is rethrown after the loop: a bad
+// item gives the same error at any thread count.
+template <class Body>
+void parallel_for_each(int64_t n, const Body& body) {
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(std::max<int64_t>(n, 0)));
+  parallel_for(n, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      try {
+        body(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 }  // namespace geograd

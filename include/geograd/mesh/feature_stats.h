@@ -28,8 +28,12 @@ struct FeatureStats {
 void padded_mean_std(const std::vector<double>& features, int64_t ninput_edges, const std::string& source,
                      double* mean, double* std);
 
+// Averages the padded statistics of prepared meshes, in the order given:
+// features[i] (E x 5) is the mesh sources[i] names.
+FeatureStats feature_stats(const std::vector<std::vector<double>>& features, const std::vector<std::string>& sources,
+                           int64_t ninput_edges, FeatureMode mode);
 // Reads and prepares every file (in parallel over files; the result does not
-// depend on the thread count) and averages their padded statistics.
+// depend on the thread count), then feature_stats in file order.
 FeatureStats compute_feature_stats(const std::vector<std::string>& paths, int64_t ninput_edges,
                                    FeatureMode mode = FeatureMode::Parity);
 

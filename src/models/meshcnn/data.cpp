@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "geograd/core/parallel.h"
+#include "geograd/io/labels.h"
 #include "geograd/mesh/meshcnn_prepare.h"
 
 namespace geograd::models::meshcnn {
@@ -46,26 +47,30 @@ std::vector<int32_t> face_edge_ids(const mesh::EdgeMesh& m) {
 }
 
 namespace {
-MeshExample prepare_example(const mesh::MeshSample& s, const mesh::MeshDataset& listing, const NetConfig& config,
-                            const mesh::FeatureStats& stats) {
-  const mesh::PreparedMesh prepared = prepare_for(s.mesh_path, config);
+// A sample's example but for its input features, which need the statistics:
+// `features` receives the raw ones (E x 5).
+MeshExample prepare_example(const Sample& s, const Dataset& listing, const NetConfig& config,
+                            std::vector<double>& features) {
+  mesh::PreparedMesh prepared = prepare_for(s.path, config);
   MeshExample ex;
   ex.name = s.name;
-  ex.path = s.mesh_path;
+  ex.path = s.path;
   ex.label = s.label;
-  ex.clean = make_input(prepared, stats);
+  ex.clean.num_edges = prepared.num_edges();
+  ex.clean.topology = mesh::make_topology(prepared.mesh);
+  features = std::move(prepared.features);
   ex.edge_areas = prepared.mesh.edge_areas;
   ex.warnings = prepared.warnings;
   if (config.task == TaskKind::Segmentation) {
     ex.face_edges = face_edge_ids(prepared.mesh);
-    ex.edge_labels = mesh::read_eseg(s.seg_path, listing.label_offset, listing.num_classes());
+    ex.edge_labels = io::read_eseg(s.seg_path, listing.label_offset, listing.num_classes());
     GEOGRAD_CHECK(static_cast<int64_t>(ex.edge_labels.size()) == ex.clean.num_edges, s.seg_path, " has ",
-                  ex.edge_labels.size(), " labels but ", s.mesh_path, " has ", ex.clean.num_edges, " edges");
+                  ex.edge_labels.size(), " labels but ", s.path, " has ", ex.clean.num_edges, " edges");
     if (!s.sseg_path.empty()) {
       int64_t columns = 0;
-      const std::vector<float> soft = mesh::read_seseg(s.sseg_path, columns);
+      const std::vector<float> soft = io::read_seseg(s.sseg_path, columns);
       GEOGRAD_CHECK(static_cast<int64_t>(soft.size()) == ex.clean.num_edges * columns, s.sseg_path, " has ",
-                    soft.size() / std::max<int64_t>(columns, 1), " rows but ", s.mesh_path, " has ",
+                    soft.size() / std::max<int64_t>(columns, 1), " rows but ", s.path, " has ",
                     ex.clean.num_edges, " edges");
       ex.soft_columns = columns;
       ex.soft_labels.resize(soft.size());
@@ -76,20 +81,29 @@ MeshExample prepare_example(const mesh::MeshSample& s, const mesh::MeshDataset& 
 }
 }  // namespace
 
-MeshSplit::MeshSplit(const mesh::MeshDataset& listing, const NetConfig& config, const mesh::FeatureStats& stats)
-    : config_(config), stats_(stats), examples_(listing.samples.size()), cache_(listing.samples.size()),
+MeshSplit::MeshSplit(const Dataset& listing, const NetConfig& config, const mesh::FeatureStats& stats)
+    : MeshSplit(listing, config, &stats) {}
+
+MeshSplit::MeshSplit(const Dataset& listing, const NetConfig& config) : MeshSplit(listing, config, nullptr) {}
+
+MeshSplit::MeshSplit(const Dataset& listing, const NetConfig& config, const mesh::FeatureStats* stats)
+    : config_(config), examples_(listing.samples.size()), cache_(listing.samples.size()),
       fresh_(listing.samples.size()) {
-  std::vector<std::string> errors(examples_.size());
-  parallel_for(size(), 1, [&](int64_t b, int64_t e) {
-    for (int64_t i = b; i < e; ++i) {
-      try {
-        examples_[i] = prepare_example(listing.samples[i], listing, config, stats);
-      } catch (const std::exception& ex) {
-        errors[i] = ex.what();
-      }
-    }
+  std::vector<std::vector<double>> features(examples_.size());
+  parallel_for_each(size(), [&](int64_t i) {
+    examples_[i] = prepare_example(listing.samples[i], listing, config, features[i]);
   });
-  for (const std::string& err : errors) GEOGRAD_CHECK(err.empty(), err);
+  if (stats) {
+    stats_ = *stats;
+  } else {
+    std::vector<std::string> sources;
+    for (const MeshExample& ex : examples_) sources.push_back(ex.clean.topology.source);
+    stats_ = mesh::feature_stats(features, sources, config.ninput_edges, config.feature_mode);
+  }
+  parallel_for_each(size(), [&](int64_t i) {
+    MeshInput& in = examples_[i].clean;
+    in.features = mesh::normalize_features(features[i], stats_, in.topology.source);
+  });
 }
 
 const MeshInput& MeshSplit::training_variant(int64_t i, int epoch, const TrainRecipe& recipe, uint64_t seed,
@@ -155,12 +169,12 @@ int64_t MeshSplit::variants_built() const {
   return n;
 }
 
-mesh::MeshDataset list_split(const NetConfig& config, const std::string& root, const std::string& split,
-                             const std::string& cache_dir) {
-  if (config.task == TaskKind::Classification) return mesh::list_classification(root, split);
+Dataset list_split(const NetConfig& config, const std::string& root, const std::string& split,
+                   const std::string& cache_dir) {
+  if (config.task == TaskKind::Classification) return list_classification(root, split);
   namespace fs = std::filesystem;
   const bool soft = fs::is_directory(fs::path(root) / "sseg") || fs::is_regular_file(fs::path(root) / "sseg.tar.xz");
-  return mesh::list_segmentation(root, split, soft ? mesh::unpack_sseg(root, cache_dir) : "");
+  return list_segmentation(root, split, soft ? unpack_sseg(root, cache_dir) : "");
 }
 
 MeshBatch make_batch(const std::vector<const MeshInput*>& inputs, int64_t ninput_edges) {

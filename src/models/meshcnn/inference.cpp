@@ -1,14 +1,13 @@
 #include "geograd/models/meshcnn/inference.h"
 
 #include <algorithm>
-#include <filesystem>
 
 #include "geograd/core/error.h"
+#include "geograd/io/mesh_io.h"
+#include "geograd/models/dataset.h"
 #include "geograd/models/meshcnn/evaluate.h"
 
 namespace geograd::models::meshcnn {
-
-namespace fs = std::filesystem;
 
 std::vector<Classification> classify(MeshModel& model, const std::vector<std::string>& paths, int batch_size) {
   const NetConfig& c = model.net->config();
@@ -51,12 +50,7 @@ Segmentation segment(MeshModel& model, const std::string& path) {
 }
 
 std::vector<std::string> collect_mesh_files(const std::vector<std::string>& inputs) {
-  auto is_mesh = [](const std::string& path) {
-    std::string ext = fs::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    return ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
-  };
-  return collect_files(inputs, is_mesh, "mesh files (.obj .off .ply .stl)");
+  return collect_files(inputs, io::is_mesh_file, "mesh files (.obj .off .ply .stl)");
 }
 
 }  // namespace geograd::models::meshcnn

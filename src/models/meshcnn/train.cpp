@@ -89,12 +89,6 @@ class MeshCnnTask : public train::Task {
   uint64_t seed_;
   bool fresh_;
 };
-
-std::vector<std::string> paths_of(const mesh::MeshDataset& d) {
-  std::vector<std::string> p;
-  for (const mesh::MeshSample& s : d.samples) p.push_back(s.mesh_path);
-  return p;
-}
 }  // namespace
 
 train::TrainSummary train_meshcnn(const TrainRequest& req) {
@@ -131,18 +125,18 @@ train::TrainSummary train_meshcnn(const TrainRequest& req) {
                                 : req.out_path.empty() ? std::filesystem::temp_directory_path().string()
                                                        : std::filesystem::absolute(req.out_path).parent_path().string();
 
-  const mesh::MeshDataset train_list = list_split(net, req.data_dir, "train", cache_dir);
-  const mesh::MeshDataset test_list = list_split(net, req.data_dir, "test", cache_dir);
+  const Dataset train_list = list_split(net, req.data_dir, "train", cache_dir);
+  const Dataset test_list = list_split(net, req.data_dir, "test", cache_dir);
   GEOGRAD_CHECK(!train_list.samples.empty(), req.data_dir, ": no training meshes found");
   net.nclasses = train_list.num_classes();
 
   MeshModel model;
   model.class_names = train_list.classes;
-  model.stats = mesh::compute_feature_stats(paths_of(train_list), net.ninput_edges, net.feature_mode);
+  MeshSplit train_split(train_list, net);
+  model.stats = train_split.stats();
   manual_seed(req.seed);
   model.net = make_network(net);
   model.info.seed = req.seed;
-  MeshSplit train_split(train_list, net, model.stats);
   MeshSplit test_split(test_list, net, model.stats);
   if (!req.quiet)
     for (const MeshSplit* split : {&train_split, &test_split})

@@ -7,6 +7,7 @@
 #include "geograd/core/error.h"
 #include "geograd/core/parallel.h"
 #include "geograd/core/random.h"
+#include "geograd/io/labels.h"
 #include "geograd/io/mesh_io.h"
 #include "geograd/io/point_io.h"
 #include "geograd/mesh/edge_table.h"
@@ -102,7 +103,7 @@ PointExample load_labelled_mesh(const std::string& mesh_path, const std::string&
                                 int64_t num_classes, const CloudOptions& o) {
   check_sizes(mesh_path, o);
   const io::TriangleSoup soup = io::read_mesh(mesh_path);
-  const std::vector<int32_t> edge_labels = mesh::read_eseg(eseg_path, label_offset, num_classes);
+  const std::vector<int32_t> edge_labels = io::read_eseg(eseg_path, label_offset, num_classes);
   std::vector<int32_t> kept;
   std::vector<int32_t> face_label;
   try {
@@ -122,23 +123,15 @@ PointExample load_labelled_mesh(const std::string& mesh_path, const std::string&
   return ex;
 }
 
-std::vector<PointExample> load_split(const mesh::MeshDataset& listing, const std::string& task,
-                                     const CloudOptions& options) {
-  const int64_t n = static_cast<int64_t>(listing.samples.size());
-  std::vector<PointExample> out(n);
-  std::vector<std::string> errors(n);
-  parallel_for(n, 1, [&](int64_t b, int64_t e) {
-    for (int64_t i = b; i < e; ++i) try {
-        const mesh::MeshSample& s = listing.samples[i];
-        out[i] = task == "seg" ? load_labelled_mesh(s.mesh_path, s.seg_path, listing.label_offset,
-                                                    listing.num_classes(), options)
-                               : load_cloud(s.mesh_path, options);
-        out[i].label = s.label;
-      } catch (const std::exception& ex) {
-        errors[i] = ex.what();
-      }
+std::vector<PointExample> load_split(const Dataset& listing, const std::string& task, const CloudOptions& options) {
+  std::vector<PointExample> out(listing.samples.size());
+  parallel_for_each(static_cast<int64_t>(out.size()), [&](int64_t i) {
+    const Sample& s = listing.samples[i];
+    out[i] = task == "seg"
+                 ? load_labelled_mesh(s.path, s.seg_path, listing.label_offset, listing.num_classes(), options)
+                 : load_cloud(s.path, options);
+    out[i].label = s.label;
   });
-  for (const std::string& err : errors) GEOGRAD_CHECK_AS(IoError, err.empty(), err);
   return out;
 }
 

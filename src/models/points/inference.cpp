@@ -4,6 +4,7 @@
 
 #include "geograd/core/error.h"
 #include "geograd/io/point_io.h"
+#include "geograd/models/dataset.h"
 #include "geograd/models/points/data.h"
 #include "geograd/models/points/evaluate.h"
 

@@ -13,8 +13,8 @@ SampleSummary write_sampled_dataset(const SampleRequest& req) {
   CloudOptions o;
   o.num_points = req.num_points;
   o.seed = req.seed;
-  const mesh::MeshDataset train_list = list_point_split(req.data_dir, "train", req.task);
-  const mesh::MeshDataset test_list = list_point_split(req.data_dir, "test", req.task);
+  const Dataset train_list = list_point_split(req.data_dir, "train", req.task);
+  const Dataset test_list = list_point_split(req.data_dir, "test", req.task);
   GEOGRAD_CHECK(!train_list.samples.empty() || !test_list.samples.empty(), req.data_dir, ": no files found");
   std::vector<PointExample> all = load_split(train_list, req.task, o);
   const std::vector<PointExample> test = load_split(test_list, req.task, o);

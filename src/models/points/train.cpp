@@ -158,8 +158,8 @@ train::TrainSummary train_points(const PointTrainRequest& req, const NetworkBuil
   PointModel model;
   model.config = preset.config;
   model.preset = preset.name;
-  const mesh::MeshDataset train_list = list_point_split(req.data_dir, "train", model.config.task);
-  const mesh::MeshDataset test_list = list_point_split(req.data_dir, "test", model.config.task);
+  const Dataset train_list = list_point_split(req.data_dir, "train", model.config.task);
+  const Dataset test_list = list_point_split(req.data_dir, "test", model.config.task);
   GEOGRAD_CHECK(!train_list.samples.empty(), req.data_dir, ": no training files found");
   GEOGRAD_CHECK(train_list.classes == test_list.classes, req.data_dir, ": the train and test splits have other classes");
   model.config.num_classes = static_cast<int>(train_list.num_classes());

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "geograd/mesh/dataset.h"
 #include "geograd/mesh/feature_stats.h"
 #include "geograd/mesh/mesh_topology.h"
 #include "geograd/mesh/meshcnn_prepare.h"
+#include "geograd/models/dataset.h"
 #include "geograd/models/meshcnn/config.h"
 
 namespace geograd::models::meshcnn {
@@ -49,15 +49,19 @@ std::vector<int32_t> face_edge_ids(const mesh::EdgeMesh& mesh);
 // The samples of one split of a dataset folder in MeshCNN's layout for this task.
 // Segmentation soft labels are used when the folder has sseg/ or sseg.tar.xz
 // (unpacked under cache_dir); without them only hard-label metrics exist.
-mesh::MeshDataset list_split(const NetConfig& config, const std::string& root, const std::string& split,
-                             const std::string& cache_dir);
+Dataset list_split(const NetConfig& config, const std::string& root, const std::string& split,
+                   const std::string& cache_dir);
 
 class MeshSplit {
  public:
   // Prepares every sample of `listing` (in parallel). Segmentation needs .eseg
   // files (and .seseg for soft accuracy); a mesh whose label count differs from
   // its edge count is an error naming both files.
-  MeshSplit(const mesh::MeshDataset& listing, const NetConfig& config, const mesh::FeatureStats& stats);
+  MeshSplit(const Dataset& listing, const NetConfig& config, const mesh::FeatureStats& stats);
+  // The training split: normalised with the statistics of its own meshes, taken
+  // from the features prepared here (mesh::compute_feature_stats' values).
+  MeshSplit(const Dataset& listing, const NetConfig& config);
+  const mesh::FeatureStats& stats() const { return stats_; }
   int64_t size() const { return static_cast<int64_t>(examples_.size()); }
   const MeshExample& operator[](int64_t i) const { return examples_[i]; }
   const std::vector<MeshExample>& examples() const { return examples_; }
@@ -79,6 +83,8 @@ class MeshSplit {
   std::string repair_summary() const;
 
  private:
+  // stats: the statistics to normalise with, or null to take them from the split.
+  MeshSplit(const Dataset& listing, const NetConfig& config, const mesh::FeatureStats* stats);
   // The seed of mesh i's augmentations.
   static uint64_t seed_of_mesh(uint64_t seed, int64_t i);
   // Which of the num_aug cached variants (0 = clean) a mesh uses in an epoch.

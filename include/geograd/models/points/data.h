@@ -8,7 +8,7 @@
 //       every run with that seed sees the same points;
 //   point clouds (.ply without faces, .xyz, .txt, .pts): the first num_points
 //       points, as DGCNN and PointNet++ read theirs; fewer is an error.
-// Layouts (classes and files sorted by name, like mesh/dataset.h):
+// Layouts (classes and files sorted by name; listed by models/dataset.h):
 //   classification  ModelNet's lists when the root has them:
 //                   <prefix>_shape_names.txt (the classes in label order) and
 //                   <prefix>_{train,test}.txt (one <class>_<id> per line, the file
@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "geograd/io/point_io.h"
-#include "geograd/mesh/dataset.h"
+#include "geograd/models/dataset.h"
 #include "geograd/models/points/config.h"
 #include "geograd/models/points/network.h"
 #include "geograd/models/points/presets.h"
@@ -90,12 +90,8 @@ std::vector<T> face_centroids(const std::vector<T>& vertices, const std::vector<
   return out;
 }
 
-// The files of one split ("train" or "test") for the task ("cls" or "seg").
-mesh::MeshDataset list_point_split(const std::string& root, const std::string& split, const std::string& task);
-
 // Every sample of a listing, loaded once (in parallel; the first failing file's error is thrown).
-std::vector<PointExample> load_split(const mesh::MeshDataset& listing, const std::string& task,
-                                     const CloudOptions& options);
+std::vector<PointExample> load_split(const Dataset& listing, const std::string& task, const CloudOptions& options);
 
 // A batch: xyz (B, N, 3) and, with input_features = 3, the normals as features;
 // augmented copies when `augment` is given (rng drawn per example from
