@@ -79,7 +79,7 @@ LayerInput& layer() {
 Tensor fused(LayerInput& in) { return points::edge_conv(in.x, in.idx, in.weight, in.bn); }
 
 Tensor unfused(LayerInput& in) {
-  Tensor y = linear(points::edge_features(in.x, in.idx), in.weight);  // (B, N, K, Cout)
+  Tensor y = linear(points::neighbour_offsets_and_centres(in.x, in.idx), in.weight);  // (B, N, K, Cout)
   y = in.bn(reshape(y, {B * N * K, Cout}));
   return max(reshape(leaky_relu(y, 0.2), {B, N, K, Cout}), {2});
 }

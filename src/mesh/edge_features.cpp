@@ -85,7 +85,7 @@ std::vector<double> dihedral_angles(const EdgeMesh& m, const std::vector<int32_t
   return out;
 }
 
-std::vector<double> edge_features(const EdgeMesh& m, const std::vector<int32_t>& points, FeatureMode mode) {
+std::vector<double> edge_angles_and_ratios(const EdgeMesh& m, const std::vector<int32_t>& points, FeatureMode mode) {
   check_points(m, points);
   std::vector<double> out(static_cast<size_t>(kEdgeFeatureChannels * m.num_edges()));
   for (int64_t e = 0; e < m.num_edges(); ++e) {

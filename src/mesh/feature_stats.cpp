@@ -71,8 +71,8 @@ FeatureStats compute_feature_stats(const std::vector<std::string>& paths, int64_
   return feature_stats(features, paths, ninput_edges, mode);
 }
 
-std::vector<float> normalize_features(const std::vector<double>& features, const FeatureStats& stats,
-                                      const std::string& source) {
+std::vector<float> standardize_features(const std::vector<double>& features, const FeatureStats& stats,
+                                        const std::string& source) {
   const int64_t rows = checked_rows(features, stats.ninput_edges, source);
   for (int c = 0; c < C; ++c) {
     GEOGRAD_CHECK(stats.std[c] > 0, "feature statistics: channel ", c, " has std ", stats.std[c],

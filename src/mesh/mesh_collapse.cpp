@@ -1,7 +1,8 @@
-// One pooling level of one mesh, following the reference's mesh_pool.py rules
-// (meshcnn.md §3) on flat arrays. Slot pairs: (0, 1) is one face of an edge,
-// (2, 3) the other; for an edge e and slot s, side(e, s) is e's slot in the
-// neighbour's row, and that neighbour's other face is its outer pair.
+// One pooling level of one mesh, following the reference's rules
+// (models/layers/mesh_pool.py, mesh_union.py, mesh.py) on flat arrays. Slot
+// pairs: (0, 1) is one face of an edge, (2, 3) the other; for an edge e and
+// slot s, side(e, s) is e's slot in the neighbour's row, and that neighbour's
+// other face is its outer pair.
 //
 // Vertex renaming: when v_b merges into v_a, the reference rewrites every
 // occurrence of v_b in the whole edge array, dead edges included (their stale

@@ -86,7 +86,7 @@ PreparedMesh prepare_mesh(io::TriangleSoup soup, const PrepareOptions& options, 
                            (out.isolated_vertices == 1 ? " vertex is" : " vertices are") +
                            " in no kept face (kept, and ignored)");
   }
-  out.features = edge_features(out.mesh, out.edge_points, options.mode);
+  out.features = edge_angles_and_ratios(out.mesh, out.edge_points, options.mode);
   for (size_t i = 0; i < out.features.size(); ++i) {
     GEOGRAD_CHECK(std::isfinite(out.features[i]), out.mesh.source, ": edge ", i / kEdgeFeatureChannels,
                   " has a non-finite feature (zero-length edge?)");

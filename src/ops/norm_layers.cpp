@@ -1,5 +1,5 @@
 // batch_norm, group_norm, instance_norm and layer_norm: views for the fused
-// Normalize op (normalize.h), the affine over the last dim.
+// FusedNorm op (normalize.h), the affine over the last dim.
 #include "geograd/ops/normalize.h"
 
 namespace geograd {
@@ -34,7 +34,7 @@ Tensor batch_norm(const Tensor& x, Tensor running_mean, Tensor running_var, cons
   check_affine(weight, bias, C, x, "batch_norm");
   const bool have_running = running_mean.defined();
   if (!training && have_running)
-    return normalize(x, {1, n, C, 1}, weight, bias, eps, fused, {running_mean.detach(), running_var.detach(), true});
+    return fused_norm(x, {1, n, C, 1}, weight, bias, eps, fused, {running_mean.detach(), running_var.detach(), true});
   GEOGRAD_CHECK_SHAPE(n > 1, "batch_norm: expected more than 1 value per channel when training, got input ",
                       x.shape().str());
   Tensor mean, var;
@@ -42,7 +42,7 @@ Tensor batch_norm(const Tensor& x, Tensor running_mean, Tensor running_var, cons
     mean = Tensor::empty(Shape{C}, x.dtype());
     var = Tensor::empty(Shape{C}, x.dtype());
   }
-  const Tensor y = normalize(x, {1, n, C, 1}, weight, bias, eps, fused, {mean, var, false});
+  const Tensor y = fused_norm(x, {1, n, C, 1}, weight, bias, eps, fused, {mean, var, false});
   if (have_running) {
     const double unbiased = static_cast<double>(n) / static_cast<double>(n - 1);
     dispatch_floating(x.dtype(), "batch_norm", [&](auto zero) {
@@ -65,7 +65,7 @@ Tensor group_norm(const Tensor& x, int64_t groups, const Tensor& weight, const T
   GEOGRAD_CHECK_SHAPE(groups >= 1 && C % groups == 0, "group_norm: ", C, " channels of input ", x.shape().str(),
                       " do not split into ", groups, " groups");
   check_affine(weight, bias, C, x, "group_norm");
-  return normalize(x, {x.size(0), x.size(1), groups, C / groups}, weight, bias, eps, fused);
+  return fused_norm(x, {x.size(0), x.size(1), groups, C / groups}, weight, bias, eps, fused);
 }
 
 Tensor instance_norm(const Tensor& x, const Tensor& weight, const Tensor& bias, double eps, const NormFusion& fused) {
@@ -73,14 +73,14 @@ Tensor instance_norm(const Tensor& x, const Tensor& weight, const Tensor& bias, 
   GEOGRAD_CHECK_SHAPE(x.size(1) > 1, "instance_norm: expected more than 1 point per sample, got input ",
                       x.shape().str());
   check_affine(weight, bias, x.size(2), x, "instance_norm");
-  return normalize(x, {x.size(0), x.size(1), x.size(2), 1}, weight, bias, eps, fused);
+  return fused_norm(x, {x.size(0), x.size(1), x.size(2), 1}, weight, bias, eps, fused);
 }
 
 Tensor layer_norm(const Tensor& x, const Tensor& weight, const Tensor& bias, double eps, const NormFusion& fused) {
   GEOGRAD_CHECK_SHAPE(x.defined() && x.dim() >= 1, "layer_norm: input must have rank >= 1");
   const int64_t D = x.size(-1);
   check_affine(weight, bias, D, x, "layer_norm");
-  return normalize(x, {1, 1, x.numel() / std::max<int64_t>(D, 1), D}, weight, bias, eps, fused);
+  return fused_norm(x, {1, 1, x.numel() / std::max<int64_t>(D, 1), D}, weight, bias, eps, fused);
 }
 
 }  // namespace geograd

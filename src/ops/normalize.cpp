@@ -1,4 +1,4 @@
-// The fused Normalize kernel (see normalize.h for the (P, A, C, B) view).
+// The FusedNorm kernel (see normalize.h for the (P, A, C, B) view).
 #include "geograd/ops/normalize.h"
 
 #include <algorithm>
@@ -103,37 +103,37 @@ void batch_statistics(const Blocks& bl, const T* px, bool relu_input, std::vecto
 }
 
 void check_out_param(const Tensor& t, int64_t n, DType dtype, const char* what) {
-  GEOGRAD_CHECK_SHAPE(!t.defined() || (t.numel() == n && t.dtype() == dtype), "normalize: ", what, " ",
+  GEOGRAD_CHECK_SHAPE(!t.defined() || (t.numel() == n && t.dtype() == dtype), "fused_norm: ", what, " ",
                       t.shape().str(), " ", dtype_name(t.dtype()), " must hold ", n, " ", dtype_name(dtype),
                       " values");
 }
 
 void check_affine(const Tensor& t, const NormView& v, DType dtype, const char* what) {
   const int64_t row = v.C * v.B;
-  GEOGRAD_CHECK_SHAPE(!t.defined() || (t.dtype() == dtype && t.numel() > 0 && row % t.numel() == 0), "normalize: ",
+  GEOGRAD_CHECK_SHAPE(!t.defined() || (t.dtype() == dtype && t.numel() > 0 && row % t.numel() == 0), "fused_norm: ",
                       what, " ", t.defined() ? t.shape().str() : "", " ", t.defined() ? dtype_name(t.dtype()) : "",
                       " must be ", dtype_name(dtype), " with a number of values dividing the row of ", row);
 }
 }  // namespace
 
-Tensor Normalize::forward(const Tensor& x, const Tensor& w, const Tensor& b, const Tensor& residual) {
-  GEOGRAD_CHECK_SHAPE(x.defined(), "normalize: input is undefined");
+Tensor FusedNorm::forward(const Tensor& x, const Tensor& w, const Tensor& b, const Tensor& residual) {
+  GEOGRAD_CHECK_SHAPE(x.defined(), "fused_norm: input is undefined");
   GEOGRAD_CHECK_SHAPE(v.P >= 0 && v.A >= 0 && v.C >= 0 && v.B >= 0 && v.P * v.A * v.C * v.B == x.numel(),
-                      "normalize: view (", v.P, ", ", v.A, ", ", v.C, ", ", v.B, ") does not fit input ",
+                      "fused_norm: view (", v.P, ", ", v.A, ", ", v.C, ", ", v.B, ") does not fit input ",
                       x.shape().str());
-  GEOGRAD_CHECK_SHAPE(v.A * v.B > 0 || x.numel() == 0, "normalize: no elements per statistic in ", x.shape().str());
-  GEOGRAD_CHECK_SHAPE(eps >= 0, "normalize: eps must be >= 0, got ", eps);
+  GEOGRAD_CHECK_SHAPE(v.A * v.B > 0 || x.numel() == 0, "fused_norm: no elements per statistic in ", x.shape().str());
+  GEOGRAD_CHECK_SHAPE(eps >= 0, "fused_norm: eps must be >= 0, got ", eps);
   check_affine(w, v, x.dtype(), "weight");
   check_affine(b, v, x.dtype(), "bias");
-  GEOGRAD_CHECK_SHAPE(!w.defined() || !b.defined() || w.numel() == b.numel(), "normalize: weight ",
+  GEOGRAD_CHECK_SHAPE(!w.defined() || !b.defined() || w.numel() == b.numel(), "fused_norm: weight ",
                       w.shape().str(), " and bias ", b.shape().str(), " differ in size");
   GEOGRAD_CHECK_SHAPE(!residual.defined() || (residual.shape() == x.shape() && residual.dtype() == x.dtype()),
-                      "normalize: residual ", residual.defined() ? residual.shape().str() : "", " must match input ",
+                      "fused_norm: residual ", residual.defined() ? residual.shape().str() : "", " must match input ",
                       x.shape().str(), " ", dtype_name(x.dtype()));
   const int64_t S = v.P * v.C;
   check_out_param(batch_mean, S, x.dtype(), "batch_mean");
   check_out_param(batch_var, S, x.dtype(), "batch_var");
-  GEOGRAD_CHECK_SHAPE(given_mean.defined() == given_var.defined(), "normalize: give both given_mean and given_var");
+  GEOGRAD_CHECK_SHAPE(given_mean.defined() == given_var.defined(), "fused_norm: give both given_mean and given_var");
   check_out_param(given_mean, S, x.dtype(), "given_mean");
   check_out_param(given_var, S, x.dtype(), "given_var");
   const bool plain = !w.defined() && !b.defined() && !residual.defined() && !relu;  // y is x_hat
@@ -204,7 +204,7 @@ Tensor Normalize::forward(const Tensor& x, const Tensor& w, const Tensor& b, con
   return out;
 }
 
-std::vector<Tensor> Normalize::backward(const Tensor& g, Needs needs) {
+std::vector<Tensor> FusedNorm::backward(const Tensor& g, Needs needs) {
   const Blocks bl(v);
   const int64_t S = v.P * v.C, W = bl.W;
   const int64_t K = affine_size;
@@ -286,9 +286,9 @@ std::vector<Tensor> Normalize::backward(const Tensor& g, Needs needs) {
 
 namespace geograd {
 
-Tensor normalize(const Tensor& x, const ops::NormView& v, const Tensor& weight, const Tensor& bias, double eps,
-                 const NormFusion& fused, const NormStats& stats) {
-  ops::Normalize op;
+Tensor fused_norm(const Tensor& x, const ops::NormView& v, const Tensor& weight, const Tensor& bias, double eps,
+                  const NormFusion& fused, const NormStats& stats) {
+  ops::FusedNorm op;
   op.v = v, op.eps = eps, op.relu = fused.relu, op.relu_input = fused.relu_input;
   (stats.given ? op.given_mean : op.batch_mean) = stats.mean;
   (stats.given ? op.given_var : op.batch_var) = stats.var;
@@ -299,7 +299,7 @@ Tensor normalize(const Tensor& x, const ops::NormView& v, const Tensor& weight, 
 }
 
 Tensor standardize(const Tensor& x, const ops::NormView& v, double eps) {
-  return normalize(x, v, Tensor(), Tensor(), eps);
+  return fused_norm(x, v, Tensor(), Tensor(), eps);
 }
 
 }  // namespace geograd

@@ -10,7 +10,7 @@ namespace {
 std::vector<bool> reduced_mask(const Shape& in, const std::vector<int>& dims) {
   std::vector<bool> red(in.rank(), dims.empty());
   for (int d : dims) {
-    const int k = in.normalize_dim(d);
+    const int k = in.wrap_dim(d);
     GEOGRAD_CHECK_SHAPE(!red[k], "reduction: dimension ", d, " given twice");
     red[k] = true;
   }

@@ -44,14 +44,14 @@ Tensor Reshape::forward(const Tensor& x) {
 
 std::vector<Tensor> Permute::backward(const Tensor& g, Needs) {
   std::vector<int> inverse(perm.size());
-  for (size_t i = 0; i < perm.size(); ++i) inverse[g.shape().normalize_dim(perm[i])] = static_cast<int>(i);
+  for (size_t i = 0; i < perm.size(); ++i) inverse[g.shape().wrap_dim(perm[i])] = static_cast<int>(i);
   return {kernels::permute_copy(g, inverse)};
 }
 
 Tensor Concat::forward(const std::vector<Tensor>& xs) {
   GEOGRAD_CHECK_SHAPE(!xs.empty(), "concat: no tensors");
   const Shape& s0 = xs[0].shape();
-  const int d = s0.normalize_dim(dim);
+  const int d = s0.wrap_dim(dim);
   dim = d;
   Shape os = s0;
   os[d] = 0;
@@ -101,7 +101,7 @@ SliceRange resolve(int64_t len, int64_t start, int64_t end, int64_t step) {
 
 Tensor Slice::forward(const Tensor& x) {
   in_shape = x.shape();
-  dim = in_shape.normalize_dim(dim);
+  dim = in_shape.wrap_dim(dim);
   const SliceRange r = resolve(in_shape[dim], start, end, step);
   Shape os = in_shape;
   os[dim] = r.count;
@@ -132,7 +132,7 @@ std::vector<Tensor> Slice::backward(const Tensor& g, Needs) {
 Tensor transpose(const Tensor& x, int d0, int d1) {
   std::vector<int> perm(x.dim());
   std::iota(perm.begin(), perm.end(), 0);
-  std::swap(perm[x.shape().normalize_dim(d0)], perm[x.shape().normalize_dim(d1)]);
+  std::swap(perm[x.shape().wrap_dim(d0)], perm[x.shape().wrap_dim(d1)]);
   return permute(x, perm);
 }
 
@@ -145,21 +145,11 @@ Tensor unsqueeze(const Tensor& x, int dim) {
 }
 
 Tensor squeeze(const Tensor& x, int dim) {
-  const int d = x.shape().normalize_dim(dim);
+  const int d = x.shape().wrap_dim(dim);
   GEOGRAD_CHECK_SHAPE(x.shape()[d] == 1, "squeeze: dimension ", dim, " of ", x.shape().str(), " is not 1");
   std::vector<int64_t> s = x.shape().vec();
   s.erase(s.begin() + d);
   return reshape(x, s);
-}
-
-Tensor flatten(const Tensor& x, int start, int end) {
-  if (x.dim() == 0) return reshape(x, {1});
-  const int s = x.shape().normalize_dim(start), e = x.shape().normalize_dim(end);
-  std::vector<int64_t> d;
-  for (int i = 0; i < s; ++i) d.push_back(x.shape()[i]);
-  d.push_back(x.shape().prod(s, e + 1));
-  for (int i = e + 1; i < x.dim(); ++i) d.push_back(x.shape()[i]);
-  return reshape(x, d);
 }
 
 Tensor stack(const std::vector<Tensor>& xs, int dim) {

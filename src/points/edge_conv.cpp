@@ -75,8 +75,8 @@ Tensor gather_neighbours(const Tensor& x, const Tensor& idx) {
   return gather_rows(x, flat_rows(x, idx, "gather_neighbours"), idx.size(2));
 }
 
-Tensor edge_features(const Tensor& x, const Tensor& idx) {
-  const Tensor rows = flat_rows(x, idx, "edge_features");
+Tensor neighbour_offsets_and_centres(const Tensor& x, const Tensor& idx) {
+  const Tensor rows = flat_rows(x, idx, "neighbour_offsets_and_centres");
   const int64_t K = idx.size(2);
   std::vector<int32_t> self(rows.numel());
   for (int64_t e = 0; e < rows.numel(); ++e) self[e] = static_cast<int32_t>(e / K);

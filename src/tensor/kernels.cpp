@@ -208,7 +208,7 @@ Tensor permute_copy(const Tensor& x, const std::vector<int>& perm) {
   std::vector<int64_t> od(r);
   std::vector<bool> seen(r, false);
   for (int i = 0; i < r; ++i) {
-    const int p = xs.normalize_dim(perm[i]);
+    const int p = xs.wrap_dim(perm[i]);
     GEOGRAD_CHECK_SHAPE(!seen[p], "permute: dimension ", p, " repeated");
     seen[p] = true;
     od[i] = xs[p];
@@ -217,7 +217,7 @@ Tensor permute_copy(const Tensor& x, const std::vector<int>& perm) {
   Tensor out = Tensor::empty(os, x.dtype());
   const auto xst = contiguous_strides(xs);
   std::array<int64_t, Shape::kMaxRank> src_stride{};  // stride in x of each output dim
-  for (int i = 0; i < r; ++i) src_stride[i] = xst[xs.normalize_dim(perm[i])];
+  for (int i = 0; i < r; ++i) src_stride[i] = xst[xs.wrap_dim(perm[i])];
   const size_t esize = dtype_size(x.dtype());
   const char* src = static_cast<const char*>(x.raw_data());
   char* dst = static_cast<char*>(out.raw_data());

@@ -1,5 +1,5 @@
 """MeshCNN's layers in plain PyTorch/numpy, written from the study of the
-reference (/work/shared/research/meshcnn.md §1-§4), in the reference's own style:
+reference's models/layers code, in the reference's own style:
 a dense E x E union matrix, a heapq priority queue, Python lists for the
 vertex -> edge lists (with the reference's stale entries), vertex renaming by a
 sweep over the whole edge array. It is deliberately a different implementation

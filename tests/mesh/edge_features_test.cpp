@@ -19,7 +19,9 @@ EdgeMesh load(const std::string& name, double scale = 1.0) {
   return build_edge_mesh(s.source, std::move(s.vertices), std::move(kept.faces));
 }
 
-std::vector<double> features(const EdgeMesh& m, FeatureMode mode) { return edge_features(m, edge_points(m), mode); }
+std::vector<double> features(const EdgeMesh& m, FeatureMode mode) {
+  return edge_angles_and_ratios(m, edge_points(m), mode);
+}
 
 void expect_row(const std::vector<double>& f, int e, const std::vector<double>& want, double tol = 1e-14) {
   for (int c = 0; c < 5; ++c) EXPECT_NEAR(f[5 * e + c], want[c], tol) << "edge " << e << " channel " << c;
@@ -127,7 +129,7 @@ TEST(EdgeFeatures, ModeNamesRoundTrip) {
 
 TEST(EdgeFeatures, WrongPointCountIsAShapeError) {
   const EdgeMesh m = load("tetrahedron.obj");
-  geograd::testing::expect_error<ShapeError>([&] { edge_features(m, {0, 1, 2, 3}, FeatureMode::Exact); },
+  geograd::testing::expect_error<ShapeError>([&] { edge_angles_and_ratios(m, {0, 1, 2, 3}, FeatureMode::Exact); },
                                              {"tetrahedron.obj", "6 x 4 edge points"});
 }
 

@@ -34,7 +34,7 @@ TEST(FeatureStats, NormalisedPaddingIsMinusMeanOverStd) {
   s.ninput_edges = 3;
   s.mean = {1, 2, 3, 4, 5};
   s.std = {2, 2, 2, 2, 2};
-  const std::vector<float> out = normalize_features({3, 4, 5, 6, 7}, s, "m");
+  const std::vector<float> out = standardize_features({3, 4, 5, 6, 7}, s, "m");
   ASSERT_EQ(out.size(), 15u);
   for (int c = 0; c < 5; ++c) {
     EXPECT_EQ(out[c], 1.0f);
@@ -42,7 +42,7 @@ TEST(FeatureStats, NormalisedPaddingIsMinusMeanOverStd) {
     EXPECT_EQ(out[10 + c], static_cast<float>(-s.mean[c] / 2));
   }
   s.std[2] = 0;
-  expect_error<Error>([&] { normalize_features({3, 4, 5, 6, 7}, s, "m"); }, {"channel 2 has std 0"});
+  expect_error<Error>([&] { standardize_features({3, 4, 5, 6, 7}, s, "m"); }, {"channel 2 has std 0"});
 }
 
 std::vector<std::string> paths(const models::Dataset& d) {
@@ -64,7 +64,7 @@ void expect_stats(const FeatureStats& s, const std::array<double, 5>& mean, cons
               worst);
 }
 
-// The reference's mean_std_cache.p values (research/meshcnn.md section 1), given to
+// The reference's mean_std_cache.p values for human_seg, given to
 // 5 decimals; we match them to the last digit (within the table's rounding).
 TEST(FeatureStats, HumanSegTrainMatchesTheReferenceCache) {
   const std::string root = shared_dataset("human_seg");

@@ -1,5 +1,5 @@
 // MeshPool / MeshUnpool on every mesh of the shared MeshCNN datasets, at the
-// reference's pool resolutions (meshcnn.md §3): each level reaches its target
+// reference's pool resolutions (its scripts/*/train.sh): each level reaches its target
 // and keeps a consistent edge table, in both modes, and unpooling gives back
 // every level's neighbour table. Some inputs are not manifold everywhere (a few
 // human_seg and COSEG meshes have a pinched vertex, a few aliens are open):

@@ -204,7 +204,7 @@ TEST(Dgcnn, TwoLayerEdgeBlockMatchesTheReferenceForm) {
   Tensor xr = x.detach().clone().set_requires_grad();
   const Tensor idx = geograd::points::knn(x.detach(), 5);
   const Tensor got = dgcnn::edge_conv2(x, idx, a1, a2);
-  Tensor e = linear(geograd::points::edge_features(xr, idx), b1.conv->weight);  // (B, N, k, 6)
+  Tensor e = linear(geograd::points::neighbour_offsets_and_centres(xr, idx), b1.conv->weight);  // (B, N, k, 6)
   e = leaky_relu(reshape((*b1.bn)(reshape(e, {-1, 6})), {2, 15, 5, 6}), 0.2);
   e = leaky_relu(reshape((*b2.bn)(reshape(linear(e, b2.conv->weight), {-1, 5})), {2, 15, 5, 5}), 0.2);
   const Tensor want = max(e, {2});

@@ -84,9 +84,9 @@ TEST(MeshCnnConfig, TheUNetRecordsInstanceNorm) {
   geograd::testing::expect_error<Error>([&] { net_config_from_json(inst); }, {"a classifier's norm is group, batch or none"});
 }
 
-// The presets are the reference's scripts/*/train.sh (../shared/research/meshcnn.md,
-// "Training"): only SHREC's script sets --niter_decay 100; the others keep the
-// default 500, so a preset trains what the script would.
+// The presets are the reference's scripts/*/train.sh: only SHREC's script sets
+// --niter_decay 100; the others keep the default 500, so a preset trains what the
+// script would.
 TEST(MeshCnnConfig, PresetsFollowTheReferenceTrainScripts) {
   struct Want {
     const char* name;

@@ -92,7 +92,7 @@ TEST(OrthogonalityLoss, Gradcheck) {
 }
 
 TEST(PointNetClassifier, ParameterCountsMatchTheReference) {
-  // The TF reference (conv biases kept, BN gamma/beta counted), architectures.md §2.
+  // The TF reference (conv biases kept, BN gamma/beta counted) has 3,480,049.
   EXPECT_EQ(PointNetClassifier(cls_config(40)).num_parameters(), 3480049);
   PointModelConfig c = cls_config(40);
   c.feature_transform = false;

@@ -1,38 +1,38 @@
-// Gradcheck cases: the fused normalize op and the four normalisation layers built on it.
+// Gradcheck cases: the fused_norm op and the four normalisation layers built on it.
 #include "geograd/ops/normalize.h"
 #include "ops/op_case.h"
 
 namespace geograd::testing {
 
 void add_norm_cases(std::vector<GradCase>& v) {
-  v.push_back(op_case("normalize", "standardize_PACB",
+  v.push_back(op_case("fused_norm", "standardize_PACB",
                       [] { return Inputs{rand_input({2, 3, 4})}; },
                       [](const Inputs& in) { return standardize(in[0], {2, 3, 2, 2}, 1e-5); }));
-  v.push_back(op_case("normalize", "standardize_rows",
+  v.push_back(op_case("fused_norm", "standardize_rows",
                       [] { return Inputs{rand_input({4, 5})}; },
                       [](const Inputs& in) { return standardize(in[0], {1, 1, 4, 5}, 0.1); }));
   // Everything fused: affine over the row (4 values repeated over a row of 8),
   // residual, ReLU; kinks are a measure-zero event for random inputs.
-  v.push_back(op_case("normalize", "normalize_affine_residual_relu",
+  v.push_back(op_case("fused_norm", "fused_norm_affine_residual_relu",
                       [] {
                         return Inputs{rand_input({2, 3, 8}), rand_input({4}), rand_input({4}), rand_input({2, 3, 8})};
                       },
                       [](const Inputs& in) {
-                        return normalize(in[0], {2, 3, 2, 4}, in[1], in[2], 1e-5, NormFusion{in[3], true});
+                        return fused_norm(in[0], {2, 3, 2, 4}, in[1], in[2], 1e-5, NormFusion{in[3], true});
                       }));
   // One row per statistic group (A == 1, walked as P * C rows), weight over the whole row.
-  v.push_back(op_case("normalize", "normalize_flat_rows_weight_only",
+  v.push_back(op_case("fused_norm", "fused_norm_flat_rows_weight_only",
                       [] { return Inputs{rand_input({2, 3, 4}), rand_input({12})}; },
-                      [](const Inputs& in) { return normalize(in[0], {2, 1, 3, 4}, in[1], Tensor(), 1e-5); }));
-  v.push_back(op_case("normalize", "normalize_relu_input_affine_relu",
+                      [](const Inputs& in) { return fused_norm(in[0], {2, 1, 3, 4}, in[1], Tensor(), 1e-5); }));
+  v.push_back(op_case("fused_norm", "fused_norm_relu_input_affine_relu",
                       [] { return Inputs{rand_input({2, 4, 3}), rand_input({3}), rand_input({3})}; },
                       [](const Inputs& in) {
-                        return normalize(in[0], {2, 4, 3, 1}, in[1], in[2], 1e-5, NormFusion{Tensor(), true, true});
+                        return fused_norm(in[0], {2, 4, 3, 1}, in[1], in[2], 1e-5, NormFusion{Tensor(), true, true});
                       }));
-  v.push_back(op_case("normalize", "normalize_bias_residual_no_relu",
+  v.push_back(op_case("fused_norm", "fused_norm_bias_residual_no_relu",
                       [] { return Inputs{rand_input({5, 3}), rand_input({3}), rand_input({5, 3})}; },
                       [](const Inputs& in) {
-                        return normalize(in[0], {1, 5, 3, 1}, Tensor(), in[1], 1e-5, NormFusion{in[2], false});
+                        return fused_norm(in[0], {1, 5, 3, 1}, Tensor(), in[1], 1e-5, NormFusion{in[2], false});
                       }));
   // Running stats are updated on every evaluation; in training they do not
   // affect the output.

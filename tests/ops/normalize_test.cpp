@@ -64,7 +64,7 @@ TEST(GroupInstanceLayerNorm, MatchReferenceFormulas) {
   expect_near(layer_norm(x, Tensor(), Tensor()), reference(x, {-1}, 1e-5), 1e-12);
 }
 
-TEST(Normalize, Float32IsAccurateAndThreadCountIndependent) {
+TEST(FusedNorm, Float32IsAccurateAndThreadCountIndependent) {
   manual_seed(6);
   // A large common offset: a one-pass E[x^2] - E[x]^2 would lose the variance.
   const Tensor x = Tensor::normal({20000, 3, 8}, 1000, 1, DType::F32);
@@ -82,7 +82,7 @@ TEST(Normalize, Float32IsAccurateAndThreadCountIndependent) {
   expect_near(a, reference(x64, {0, 1}, 1e-5), 2e-3);
 }
 
-TEST(Normalize, ClearErrors) {
+TEST(FusedNorm, ClearErrors) {
   const Tensor x = Tensor::zeros({2, 3, 4});
   EXPECT_THROW(group_norm(x, 3, Tensor(), Tensor()), ShapeError);
   EXPECT_THROW(batch_norm(Tensor::zeros({1, 4}), Tensor(), Tensor(), Tensor(), Tensor(), true), ShapeError);
@@ -91,7 +91,7 @@ TEST(Normalize, ClearErrors) {
   EXPECT_THROW(instance_norm(Tensor::zeros({4, 4})), ShapeError);
   EXPECT_THROW(standardize(x, {1, 2, 3, 5}, 1e-5), ShapeError);
   EXPECT_THROW(instance_norm(x, Tensor(), Tensor(), 1e-5, NormFusion{Tensor::zeros({2, 3, 3}), true}), ShapeError);
-  EXPECT_THROW(normalize(x, {2, 3, 4, 1}, Tensor::ones({3}), Tensor(), 1e-5), ShapeError);  // 3 does not divide 4
+  EXPECT_THROW(fused_norm(x, {2, 3, 4, 1}, Tensor::ones({3}), Tensor(), 1e-5), ShapeError);  // 3 does not divide 4
 }
 
 namespace {
@@ -110,7 +110,7 @@ std::vector<Tensor> run_norm_chain(FusedCase& c, bool fused) {
 }
 }  // namespace
 
-TEST(Normalize, FusedEpilogueMatchesTheUnfusedChainAcrossBlocks) {
+TEST(FusedNorm, FusedEpilogueMatchesTheUnfusedChainAcrossBlocks) {
   manual_seed(7);
   // 700 rows of 48 channels per sample: several row blocks per statistic, the last one partial.
   FusedCase c{Tensor::normal({3, 700, 48}, 0.5, 2, DType::F32), Tensor::normal({48}, 1, 0.5, DType::F32),
@@ -134,7 +134,7 @@ TEST(Normalize, FusedEpilogueMatchesTheUnfusedChainAcrossBlocks) {
     EXPECT_EQ(std::memcmp(one[i].raw_data(), two[i].raw_data(), one[i].nbytes()), 0) << what[i];
 }
 
-TEST(Normalize, InputReluMatchesReluThenNorm) {
+TEST(FusedNorm, InputReluMatchesReluThenNorm) {
   manual_seed(9);
   // Training and eval batch norm (statistics of relu(x), or the running ones).
   for (bool training : {true, false}) {
@@ -158,7 +158,7 @@ TEST(Normalize, InputReluMatchesReluThenNorm) {
   }
 }
 
-TEST(Normalize, NoGradKeepsNothingAndGivesTheSameValues) {
+TEST(FusedNorm, NoGradKeepsNothingAndGivesTheSameValues) {
   manual_seed(8);
   const Tensor x = Tensor::normal({2, 50, 8}, 0, 1, DType::F32), r = Tensor::normal({2, 50, 8}, 0, 1, DType::F32);
   const Tensor w = Tensor::normal({8}, 1, 0.5, DType::F32), b = Tensor::normal({8}, 0, 0.5, DType::F32);

@@ -50,7 +50,7 @@ Params copy(const Params& p) {
 
 Tensor reference(const Params& p, const Tensor& idx, bool training, double momentum) {
   const int64_t B = p.x.size(0), N = p.x.size(1), K = idx.size(2), Cout = p.weight.size(0);
-  Tensor y = linear(points::edge_features(p.x, idx), p.weight);  // (B, N, K, Cout)
+  Tensor y = linear(points::neighbour_offsets_and_centres(p.x, idx), p.weight);  // (B, N, K, Cout)
   y = batch_norm(reshape(y, {B * N * K, Cout}), p.rm, p.rv, p.gamma, p.beta, training, momentum, 1e-5);
   return max(reshape(leaky_relu(y, 0.2), {B, N, K, Cout}), {2});
 }

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "geograd/core/error.h"
-#include "geograd/points/normalize.h"
+#include "geograd/points/unit_sphere.h"
 
 namespace geograd::points {
 namespace {
@@ -84,11 +84,11 @@ TEST(SurfaceSample, Errors) {
 
 TEST(NormalizeUnitSphere, CentresAndScales) {
   std::vector<float> xyz = {1, 1, 1, 3, 1, 1, 2, 1, 1};  // centroid (2, 1, 1), farthest 1 away
-  normalize_unit_sphere(xyz, "test");
+  fit_unit_sphere(xyz, "test");
   EXPECT_EQ(xyz, (std::vector<float>{-1, 0, 0, 1, 0, 0, 0, 0, 0}));
   std::vector<float> same = {2, 2, 2, 2, 2, 2};
   try {
-    normalize_unit_sphere(same, "cloud.xyz");
+    fit_unit_sphere(same, "cloud.xyz");
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("cloud.xyz: all 2 points coincide"), std::string::npos) << e.what();

@@ -34,7 +34,7 @@ const char* feature_mode_name(FeatureMode mode);  // "parity", "exact"
 FeatureMode parse_feature_mode(const std::string& name);
 
 // points: E x 4 from edge_points(mesh). Returns E x 5 (row e = edge e).
-std::vector<double> edge_features(const EdgeMesh& mesh, const std::vector<int32_t>& points, FeatureMode mode);
+std::vector<double> edge_angles_and_ratios(const EdgeMesh& mesh, const std::vector<int32_t>& points, FeatureMode mode);
 
 // Only channel 0 (what slide_verts thresholds), E values.
 std::vector<double> dihedral_angles(const EdgeMesh& mesh, const std::vector<int32_t>& points, FeatureMode mode);

@@ -38,7 +38,7 @@ FeatureStats compute_feature_stats(const std::vector<std::string>& paths, int64_
                                    FeatureMode mode = FeatureMode::Parity);
 
 // features: E x 5 -> (ninput_edges, 5) floats, (padded - mean) / std.
-std::vector<float> normalize_features(const std::vector<double>& features, const FeatureStats& stats,
-                                      const std::string& source);
+std::vector<float> standardize_features(const std::vector<double>& features, const FeatureStats& stats,
+                                        const std::string& source);
 
 }  // namespace geograd::mesh

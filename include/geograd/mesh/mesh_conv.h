@@ -1,6 +1,7 @@
 #pragma once
-// MeshConv (meshcnn.md §2): a learned linear map of each edge's symmetric
-// 1-ring features, one fused op (gather + symmetric functions + GEMM).
+// MeshConv (the reference's models/layers/mesh_conv.py): a learned linear map
+// of each edge's symmetric 1-ring features, one fused op (gather + symmetric
+// functions + GEMM).
 //
 // weight[o][c * 5 + k] multiplies feature k of channel c, in the reference's
 // order [e, a+c, b+d, |a-c|, |b-d|]: a PyTorch Conv2d(C, O, (1, 5)) weight

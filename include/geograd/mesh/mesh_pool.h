@@ -1,6 +1,6 @@
 #pragma once
-// MeshPool: MeshCNN's edge-collapse pooling (meshcnn.md §3), per mesh and in
-// parallel over the meshes of a batch.
+// MeshPool: MeshCNN's edge-collapse pooling (models/layers/mesh_pool.py), per
+// mesh and in parallel over the meshes of a batch.
 //
 // Priority: the squared L2 norm of each edge's input features, smallest first,
 // ties to the lower id, computed once (no re-keying); an edge that fails the
@@ -30,7 +30,7 @@
 
 namespace geograd::mesh {
 
-// Which of the reference's behaviours to reproduce (meshcnn.md §3 item 5).
+// Which of the reference's behaviours to reproduce.
 enum class PoolMode {
   // As the reference (the default; needed to pool like pretrained models do):
   // removing a valence-3 triplet leaves its three dead edges in the ve lists, so

@@ -1,5 +1,6 @@
 #pragma once
-// MeshUnpool (meshcnn.md §4): back to the finer level one pooling came from.
+// MeshUnpool (the reference's mesh_unpool.py): back to the finer level one
+// pooling came from.
 // Features: f_old = f_new · (groups / occurrences), the reference's weights
 // exactly: an edge that survived the pool gets its pooled value back (weight 1);
 // an edge j the pool removed gets sum over the survivors i whose group holds j

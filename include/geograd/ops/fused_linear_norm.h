@@ -1,7 +1,7 @@
 #pragma once
 // linear_norm_act: the per-point layer of PointNet / PointNet++ / DGCNN heads,
 //   y = act(BatchNorm(x W^T + b))       (W undefined: y = act(BatchNorm(x + b)))
-// as one op. Unfused, Linear then the fused Normalize keep three (rows, O)
+// as one op. Unfused, Linear then FusedNorm keep three (rows, O)
 // tensors per layer for backward (z, x_hat, y) and pass over z four times;
 // this op keeps one (the pre-norm z; the output mask is recomputed from it) and
 // computes the statistics in one pass next to the GEMM.

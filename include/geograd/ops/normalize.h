@@ -1,5 +1,5 @@
 #pragma once
-// Normalisation layers, all expressed through one fused op, Normalize:
+// Normalisation layers, all expressed through one fused op, FusedNorm:
 //
 //   y = act(x_hat * weight + bias + residual),   x_hat = (x' - mean) / sqrt(var + eps)
 //
@@ -14,7 +14,7 @@
 //     group_norm    x (B, N, C)    P = B, A = N,         groups, B = C / groups
 //     layer_norm    x (..., D)     P = 1, A = 1,         rows,   B = D
 // Unfused, ReLU -> norm -> affine -> add -> ReLU makes about a dozen passes over
-// memory and keeps five tensors for backward; Normalize reads x twice forward
+// memory and keeps five tensors for backward; FusedNorm reads x twice forward
 // (statistics, output) and its inputs twice backward, and keeps x_hat (and y and
 // x, which the neighbouring layers hold anyway).
 // The kernel walks x in memory order in blocks of whole rows, with one double
@@ -46,8 +46,8 @@ struct NormView {
 // Backward (per statistic, n = A * B, gh = relu'(y) * g * weight):
 //   dx = invstd * (gh - mean(gh) - x_hat * mean(gh * x_hat)),
 // or dx = invstd * gh with given (constant) statistics.
-struct Normalize {
-  static constexpr const char* name = "normalize";
+struct FusedNorm {
+  static constexpr const char* name = "fused_norm";
   NormView v;
   double eps = 1e-5;
   bool relu = false, relu_input = false;  // see NormFusion
@@ -67,7 +67,7 @@ struct Normalize {
 
 // The fused op without affine or epilogue: x_hat.
 Tensor standardize(const Tensor& x, const ops::NormView& v, double eps);
-// The statistics of normalize, P * C values each: receive the batch's (given =
+// The statistics of fused_norm, P * C values each: receive the batch's (given =
 // false; either may be undefined), or are the constants to use (given = true,
 // both defined: batch norm in eval).
 struct NormStats {
@@ -76,8 +76,8 @@ struct NormStats {
 };
 
 // The whole fused op (see above).
-Tensor normalize(const Tensor& x, const ops::NormView& v, const Tensor& weight, const Tensor& bias, double eps,
-                 const NormFusion& fused = {}, const NormStats& stats = {});
+Tensor fused_norm(const Tensor& x, const ops::NormView& v, const Tensor& weight, const Tensor& bias, double eps,
+                  const NormFusion& fused = {}, const NormStats& stats = {});
 
 // x: (N, C) or (B, N, C), statistics per channel (last dim) over all other dims.
 // Training (or no running stats given): batch statistics, and running_mean /

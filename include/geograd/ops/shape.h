@@ -1,6 +1,6 @@
 #pragma once
 // Shape ops: reshape (no copy), permute, concat and slice (copies). transpose,
-// stack, unsqueeze, squeeze and flatten are composites.
+// stack, unsqueeze and squeeze are composites.
 #include <vector>
 
 #include "geograd/ops/record.h"
@@ -70,8 +70,6 @@ inline Tensor slice(const Tensor& x, int dim, int64_t start, int64_t end, int64_
 }
 Tensor unsqueeze(const Tensor& x, int dim);
 Tensor squeeze(const Tensor& x, int dim);
-// Collapses dims [start, end] (inclusive) into one.
-Tensor flatten(const Tensor& x, int start = 0, int end = -1);
 // New dim `dim` holding the inputs in order.
 Tensor stack(const std::vector<Tensor>& xs, int dim);
 

@@ -68,7 +68,7 @@ Tensor edge_conv(const Tensor& x, const Tensor& idx, const Tensor& weight, nn::B
 Tensor gather_neighbours(const Tensor& x, const Tensor& idx);
 
 // The reference's unfused edge features (B, N, k, 2C) = [x_j - x_i, x_i].
-Tensor edge_features(const Tensor& x, const Tensor& idx);
+Tensor neighbour_offsets_and_centres(const Tensor& x, const Tensor& idx);
 
 }  // namespace points
 }  // namespace geograd

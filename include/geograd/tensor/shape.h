@@ -22,13 +22,13 @@ class Shape {
   int64_t operator[](int i) const { return d_[i]; }
   int64_t& operator[](int i) { return d_[i]; }
   // Size of dim i, negative i counting from the end.
-  int64_t at(int i) const { return d_[normalize_dim(i)]; }
+  int64_t at(int i) const { return d_[wrap_dim(i)]; }
   int64_t numel() const {
     int64_t n = 1;
     for (int i = 0; i < rank_; ++i) n *= d_[i];
     return n;
   }
-  int normalize_dim(int dim) const {
+  int wrap_dim(int dim) const {
     const int d = dim < 0 ? dim + rank_ : dim;
     GEOGRAD_CHECK_SHAPE(d >= 0 && d < rank_, "dimension ", dim, " out of range for shape ", str());
     return d;

@@ -21,7 +21,7 @@ mesh::PreparedMesh prepare_for(const std::string& path, const NetConfig& config,
 MeshInput make_input(const mesh::PreparedMesh& prepared, const mesh::FeatureStats& stats) {
   MeshInput in;
   in.num_edges = prepared.num_edges();
-  in.features = mesh::normalize_features(prepared.features, stats, prepared.mesh.source);
+  in.features = mesh::standardize_features(prepared.features, stats, prepared.mesh.source);
   in.topology = mesh::make_topology(prepared.mesh);
   return in;
 }
@@ -102,7 +102,7 @@ MeshSplit::MeshSplit(const Dataset& listing, const NetConfig& config, const mesh
   }
   parallel_for_each(size(), [&](int64_t i) {
     MeshInput& in = examples_[i].clean;
-    in.features = mesh::normalize_features(features[i], stats_, in.topology.source);
+    in.features = mesh::standardize_features(features[i], stats_, in.topology.source);
   });
 }
 

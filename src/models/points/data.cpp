@@ -14,8 +14,8 @@
 #include "geograd/models/meshcnn/data.h"
 #include "geograd/models/meshcnn/evaluate.h"
 #include "geograd/models/points/augment.h"
-#include "geograd/points/normalize.h"
 #include "geograd/points/surface_sample.h"
+#include "geograd/points/unit_sphere.h"
 
 namespace geograd::models::points {
 
@@ -53,7 +53,7 @@ PointExample sample_mesh(const std::string& path, const std::vector<double>& ver
   ex.normals = std::move(s.normals);
   face_of = std::move(s.face);
   if (o.keep_original) ex.original_xyz = ex.xyz;
-  const ::geograd::points::UnitSphereMap m = ::geograd::points::normalize_unit_sphere(ex.xyz, path);
+  const ::geograd::points::UnitSphereMap m = ::geograd::points::fit_unit_sphere(ex.xyz, path);
   if (map) *map = m;
   return ex;
 }
@@ -85,7 +85,7 @@ PointExample load_cloud(const io::PointCloud& cloud, const std::string& path, co
     ex.normals.assign(q, q + 3 * static_cast<int64_t>(o.num_points));
   }
   if (o.keep_original) ex.original_xyz = ex.xyz;
-  ::geograd::points::normalize_unit_sphere(ex.xyz, path);
+  ::geograd::points::fit_unit_sphere(ex.xyz, path);
   return ex;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // MeshCNN configurations: the network (what a checkpoint must record to rebuild
 // the model) and the training recipe, with the reference's settings for its
-// datasets as named presets (meshcnn.md §5, scripts/*/train.sh).
+// datasets as named presets (its scripts/*/train.sh).
 #include <cstdint>
 #include <string>
 #include <vector>

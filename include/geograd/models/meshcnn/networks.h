@@ -1,5 +1,5 @@
 #pragma once
-// The two MeshCNN networks (meshcnn.md §5), channels-last:
+// The two MeshCNN networks (the reference's models/networks.py), channels-last:
 //   MeshClassifier (mconvnet): per level MResConv -> norm -> ReLU -> MeshPool;
 //       global mean over the last level's edges; fc1 -> ReLU -> fc2.
 //   MeshSegmenter (meshunet): DownConvs with pools (the pool input is kept as the

@@ -1,6 +1,6 @@
 #pragma once
-// PointNet++ networks (Qi et al., NeurIPS 2017), reference configurations of
-// architectures.md §2, channels-last. SA(npoint, radius, nsample, widths):
+// PointNet++ networks (Qi et al., NeurIPS 2017) in the configurations of the
+// authors' code, channels-last. SA(npoint, radius, nsample, widths):
 //   PointNet2Classifier, config.architecture "pointnet2_ssg":
 //     SA(512, 0.2, 32, [64,64,128]) -> SA(128, 0.4, 64, [128,128,256])
 //     -> SA(all, [256,512,1024]) -> FC 512, 256 (BN, ReLU, dropout p) -> classes.

@@ -2,7 +2,7 @@
 // Point-cloud datasets in memory. Every file becomes one cloud of num_points
 // points, once (cached for the whole run), normalised to the unit sphere
 // (centroid at the origin, farthest point at distance 1: PointNet++'s pc_normalize,
-// whose radii assume it; points::normalize_unit_sphere):
+// whose radii assume it; points::fit_unit_sphere):
 //   meshes (.obj .off .stl, .ply with faces): sampled on the surface, area-weighted,
 //       with a seed fixed per file (hash of the run seed and the file name), so
 //       every run with that seed sees the same points;

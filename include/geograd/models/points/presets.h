@@ -1,8 +1,9 @@
 #pragma once
 // Named point-model configurations, each with the training recipe of the
-// reference implementation it follows (research/architectures.md §1-2; the
-// `reference` field says which repository and script). Every recipe value the
-// CLI exposes (epochs, batch, lr, points, k, seed) can be overridden per run.
+// reference implementation it follows (the authors' code of DGCNN, PointNet and
+// PointNet++; the `reference` field says which repository and script). Every
+// recipe value the CLI exposes (epochs, batch, lr, points, k, seed) can be
+// overridden per run.
 #include <string>
 #include <vector>
 

@@ -1,5 +1,5 @@
 // Centroid + unit-sphere normalisation of xyz clouds.
-#include "geograd/points/normalize.h"
+#include "geograd/points/unit_sphere.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@ void UnitSphereMap::apply(std::vector<float>& xyz) const {
   for (size_t i = 0; i < xyz.size(); ++i) xyz[i] = static_cast<float>((xyz[i] - centre[i % 3]) * scale);
 }
 
-UnitSphereMap normalize_unit_sphere(std::vector<float>& xyz, const std::string& source) {
+UnitSphereMap fit_unit_sphere(std::vector<float>& xyz, const std::string& source) {
   const int64_t n = static_cast<int64_t>(xyz.size() / 3);
   GEOGRAD_CHECK(n > 0 && xyz.size() % 3 == 0, source, ": the point cloud is empty or not n x 3 (", xyz.size(),
                 " values)");

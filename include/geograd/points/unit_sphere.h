@@ -17,6 +17,6 @@ struct UnitSphereMap {
 // xyz: n x 3, in place; returns the map it applied (to carry other points of the
 // same object into the cloud's frame). Errors (naming `source`): empty,
 // non-finite, all points in one place.
-UnitSphereMap normalize_unit_sphere(std::vector<float>& xyz, const std::string& source);
+UnitSphereMap fit_unit_sphere(std::vector<float>& xyz, const std::string& source);
 
 }  // namespace geograd::points
