@@ -19,12 +19,6 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
 std::string pad(std::string s, size_t width) {
   if (s.size() < width) s.resize(width, ' ');
   return s;
@@ -105,7 +99,7 @@ Command add_info_command(CLI::App& app, const Globals& globals) {
   sub->add_option("file", opt->file, "A .safetensors, .obj, .off, .ply or .stl file")->required();
   sub->add_flag("--json", opt->json, "Print the result as JSON");
   return {sub, [opt] {
-            const std::string ext = lower_extension(opt->file);
+            const std::string ext = io::lower_extension(opt->file);
             if (ext == ".safetensors") return info_safetensors(opt->file, opt->json);
             const bool mesh = ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
             GEOGRAD_CHECK_AS(IoError, mesh, opt->file, ": unknown file type '", ext,

@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "geograd/io/atomic_file.h"
+#include "geograd/io/labels.h"
 #include "geograd/io/mesh_write.h"
 #include "geograd/models/family.h"
 
@@ -57,9 +58,7 @@ Outputs write_outputs(const models::Segmentation& s, const std::vector<std::stri
   if (s.edge_labels.empty())
     names.eseg.clear();
   else
-    files.add(names.eseg, [&](std::ostream& o) {
-      for (int32_t l : s.edge_labels) o << class_names[l] << "\n";
-    });
+    files.add(names.eseg, [&](std::ostream& o) { io::write_eseg(o, s.edge_labels, class_names); });
   if (s.model_points.empty())
     names.points_ply.clear();
   else

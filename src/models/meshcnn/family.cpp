@@ -42,7 +42,7 @@ class MeshCnnModel final : public Model {
     const NetConfig& c = model_.net->config();
     const std::string cache =
         request.cache_dir.empty() ? std::filesystem::temp_directory_path().string() : request.cache_dir;
-    const mesh::MeshDataset listing = list_split(c, request.data_dir, request.split, cache);
+    const Dataset listing = list_split(c, request.data_dir, request.split, cache);
     GEOGRAD_CHECK(listing.classes == model_.class_names, request.data_dir, " has other classes than the model ", path_,
                   " was trained on");
     const MeshSplit split(listing, c, model_.stats);

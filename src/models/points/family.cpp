@@ -40,7 +40,7 @@ class PointCloudModel final : public Model {
 
   Evaluation evaluate(const EvalRequest& request) override {
     const PointModelConfig& c = model_.config;
-    const mesh::MeshDataset listing = list_point_split(request.data_dir, request.split, c.task);
+    const Dataset listing = list_point_split(request.data_dir, request.split, c.task);
     GEOGRAD_CHECK(listing.classes == model_.class_names, request.data_dir, " has other classes than the model ", path_,
                   " was trained on");
     GEOGRAD_CHECK(!listing.samples.empty(), request.data_dir, ": the ", request.split, " split has no files");
