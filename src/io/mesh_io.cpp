@@ -15,7 +15,10 @@ std::string read_file_bytes(const std::string& path) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) fail(path, "no such file");
-  if (std::filesystem::is_directory(status)) fail(path, "is a directory, not a mesh file");
+  if (std::filesystem::is_directory(status)) fail(path, "is a directory, not a file");
+  if (!std::filesystem::is_regular_file(status)) {
+    fail(path, "is not a regular file (a FIFO, socket or device cannot be read as a whole)");
+  }
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) fail(path, "cannot be opened for reading");
   const std::streamoff size = in.tellg();
@@ -60,22 +63,20 @@ bool is_mesh_file(const std::string& path) {
   return ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
 }
 
-PolygonSoup read_polygons(const std::string& path) {
-  const std::string ext = lower_extension(path);
+PolygonSoup parse_polygons(std::string_view bytes, const std::string& name) {
+  const std::string ext = lower_extension(name);
   PolygonSoup soup;
-  if (is_mesh_file(path)) {
-    const std::string bytes = detail::read_file_bytes(path);
-    if (ext == ".obj") soup = detail::parse_obj(bytes, path);
-    if (ext == ".off") soup = detail::parse_off(bytes, path);
-    if (ext == ".ply") soup = detail::parse_ply(bytes, path);
-    if (ext == ".stl") soup = detail::parse_stl(bytes, path);
-  } else {
-    detail::fail(path, "unknown mesh format '", ext, "' (expected .obj, .off, .ply or .stl)");
-  }
-  soup.source = path;
+  if (ext == ".obj") soup = detail::parse_obj(bytes, name);
+  else if (ext == ".off") soup = detail::parse_off(bytes, name);
+  else if (ext == ".ply") soup = detail::parse_ply(bytes, name);
+  else if (ext == ".stl") soup = detail::parse_stl(bytes, name);
+  else detail::fail(name, "unknown mesh format '", ext, "' (expected .obj, .off, .ply or .stl)");
+  soup.source = name;
   check_soup(soup);
   return soup;
 }
+
+PolygonSoup read_polygons(const std::string& path) { return parse_polygons(detail::read_file_bytes(path), path); }
 
 TriangleSoup triangulate(PolygonSoup soup, PolygonPolicy policy) {
   TriangleSoup out;

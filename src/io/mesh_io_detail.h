@@ -21,14 +21,22 @@ template <class... Args>
   throw IoError(concat(path, ": ", args...));
 }
 
-// The whole file as bytes; missing, unreadable and empty files are errors here.
+// The whole file as bytes; missing, unreadable, empty and non-regular files
+// (directories, FIFOs, devices: a read could block forever) are errors here.
 std::string read_file_bytes(const std::string& path);
 
-// Walks a text buffer line by line; `number` is 1-based for messages.
+// `text` without a leading UTF-8 byte-order mark (some Windows editors write one).
+inline std::string_view without_bom(std::string_view text) {
+  return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
+}
+
+// Walks a text buffer line by line (after any byte-order mark); `number` is
+// 1-based for messages.
 class LineReader {
  public:
   explicit LineReader(std::string_view text)
-      : p_(text.data()), end_(text.data() + text.size()), newline_at_end_(!text.empty() && text.back() == '\n') {}
+      : p_(without_bom(text).data()), end_(text.data() + text.size()),
+        newline_at_end_(!text.empty() && text.back() == '\n') {}
   bool next(std::string_view& line) {
     if (p_ >= end_) return false;
     const char* start = p_;
@@ -84,11 +92,11 @@ inline bool finite3(const double* p) { return std::isfinite(p[0]) && std::isfini
 
 // Per-format parsers: bytes in, polygons out, with indices already 0-based and
 // range-checked and coordinates finite.
-PolygonSoup parse_obj(const std::string& bytes, const std::string& path);
-PolygonSoup parse_off(const std::string& bytes, const std::string& path);
+PolygonSoup parse_obj(std::string_view bytes, const std::string& path);
+PolygonSoup parse_off(std::string_view bytes, const std::string& path);
 // `normals`: if given and the vertex element has nx, ny, nz, filled with V x 3
 // finite values (left empty otherwise).
-PolygonSoup parse_ply(const std::string& bytes, const std::string& path, std::vector<double>* normals = nullptr);
-PolygonSoup parse_stl(const std::string& bytes, const std::string& path);
+PolygonSoup parse_ply(std::string_view bytes, const std::string& path, std::vector<double>* normals = nullptr);
+PolygonSoup parse_stl(std::string_view bytes, const std::string& path);
 
 }  // namespace geograd::io::detail

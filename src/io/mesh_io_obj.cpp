@@ -7,7 +7,20 @@
 
 namespace geograd::io::detail {
 
-PolygonSoup parse_obj(const std::string& bytes, const std::string& path) {
+namespace {
+
+// Vertex ids are int32.
+constexpr const char* kIndexLimit = " (indices above 2147483648 are not supported)";
+
+// A run of decimal digits with an optional sign: an index, even when too large for int64.
+bool is_integer(std::string_view t) {
+  if (!t.empty() && (t.front() == '+' || t.front() == '-')) t.remove_prefix(1);
+  return !t.empty() && t.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+}  // namespace
+
+PolygonSoup parse_obj(std::string_view bytes, const std::string& path) {
   PolygonSoup s;
   s.face_offsets.push_back(0);
   std::vector<int64_t> face_line;  // line of each face, for messages about forward indices
@@ -29,14 +42,16 @@ PolygonSoup parse_obj(const std::string& bytes, const std::string& path) {
     } else if (tok == "f") {
       int64_t corners = 0;
       while (next_token(line, tok)) {
+        const std::string_view digits = tok.substr(0, tok.find('/'));
         int64_t i = 0;
-        if (!parse_int(tok.substr(0, tok.find('/')), i)) {
+        if (!parse_int(digits, i)) {
+          if (is_integer(digits)) fail(path, where(), "vertex index ", digits, " is out of range", kIndexLimit);
           fail(path, where(), "'", tok, "' is not a vertex index", hint());
         }
         if (i == 0) fail(path, where(), "vertex index 0 is invalid (OBJ counts from 1)");
         const int64_t v = i > 0 ? i - 1 : s.num_vertices() + i;
         if (v < 0) fail(path, where(), "vertex index ", i, " points before the first vertex");
-        if (v > INT32_MAX) fail(path, where(), "vertex index ", i, " is too large");
+        if (v > INT32_MAX) fail(path, where(), "vertex index ", i, " is out of range", kIndexLimit);
         s.face_indices.push_back(static_cast<int32_t>(v));
         ++corners;
       }
@@ -49,7 +64,7 @@ PolygonSoup parse_obj(const std::string& bytes, const std::string& path) {
   for (int64_t f = 0; f < s.num_faces(); ++f) {
     for (int64_t c = s.face_offsets[f]; c < s.face_offsets[f + 1]; ++c) {
       if (s.face_indices[c] >= s.num_vertices()) {
-        fail(path, "line ", face_line[f], ": vertex index ", s.face_indices[c] + 1, " is out of range (the file has ",
+        fail(path, "line ", face_line[f], ": vertex index ", int64_t{s.face_indices[c]} + 1, " is out of range (the file has ",
              s.num_vertices(), " vertices)");
       }
     }

@@ -28,7 +28,7 @@ bool is_off_keyword(std::string_view t) {
 
 }  // namespace
 
-PolygonSoup parse_off(const std::string& bytes, const std::string& path) {
+PolygonSoup parse_off(std::string_view bytes, const std::string& path) {
   LineReader lines(bytes);
   std::string_view line, tok;
   if (!next_content_line(lines, line) || !next_token(line, tok)) fail(path, "has no OFF header");
@@ -90,6 +90,10 @@ PolygonSoup parse_off(const std::string& bytes, const std::string& path) {
       s.face_indices.push_back(static_cast<int32_t>(i));
     }
     s.face_offsets.push_back(static_cast<int64_t>(s.face_indices.size()));
+  }
+  if (next_content_line(lines, line)) {
+    fail(path, "line ", lines.number(), ": the header declares ", nv, " vertices and ", nf,
+         " faces but the file holds more");
   }
   return s;
 }

@@ -62,7 +62,6 @@ class PlyReader {
   // False when the data ends; a malformed ascii number is an error.
   bool read(PlyType type, double& out) {
     if (format_ == PlyFormat::Ascii) {
-      static constexpr const char* kSpace = " \t\r\n\f\v";
       const size_t i = rest_.find_first_not_of(kSpace);
       if (i == std::string_view::npos) return false;
       const size_t j = std::min(rest_.find_first_of(kSpace, i), rest_.size());
@@ -83,8 +82,14 @@ class PlyReader {
     out = decode(type, raw);
     return true;
   }
+  // Bytes left over; ascii whitespace does not count.
+  size_t left() const {
+    return format_ == PlyFormat::Ascii && rest_.find_first_not_of(kSpace) == std::string_view::npos ? 0 : rest_.size();
+  }
 
  private:
+  static constexpr const char* kSpace = " \t\r\n\f\v";
+
   static double decode(PlyType type, uint64_t raw) {
     auto as = [raw](auto v) {
       std::memcpy(&v, &raw, sizeof v);
@@ -114,7 +119,7 @@ struct PlyHeader {
   size_t data_start = 0;
 };
 
-PlyHeader parse_header(const std::string& bytes, const std::string& path) {
+PlyHeader parse_header(std::string_view bytes, const std::string& path) {
   PlyHeader h;
   LineReader lines(bytes);
   std::string_view line, tok;
@@ -175,7 +180,7 @@ int find_property(const PlyElement& e, std::initializer_list<const char*> names)
 
 }  // namespace
 
-PolygonSoup parse_ply(const std::string& bytes, const std::string& path, std::vector<double>* normals) {
+PolygonSoup parse_ply(std::string_view bytes, const std::string& path, std::vector<double>* normals) {
   const PlyHeader h = parse_header(bytes, path);
   // Every row takes at least one byte: a larger count is a damaged header (and
   // must not drive an allocation).
@@ -242,6 +247,12 @@ PolygonSoup parse_ply(const std::string& bytes, const std::string& path, std::ve
       if (is_vertex && !finite3(&s.vertices[3 * row])) fail(path, "vertex ", row, " has a NaN or infinite coordinate");
       if (is_vertex && nxyz[0] >= 0 && !finite3(&(*normals)[3 * row])) fail(path, "vertex ", row, " has a NaN or infinite normal");
     }
+  }
+  if (data.left() > 0) {
+    std::string counts;
+    for (const PlyElement& e : h.elements) counts += concat(counts.empty() ? "" : ", ", e.count, " ", e.name);
+    fail(path, "the header declares ", counts, " rows but the file holds more: ", data.left(),
+         " bytes after the last of them");
   }
   if (!have_vertex) fail(path, "has no vertex element");
   for (int64_t f = 0; f < s.num_faces(); ++f) {

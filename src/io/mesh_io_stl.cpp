@@ -52,7 +52,7 @@ void add_facet(PolygonSoup& s, VertexWelder& welder, const double* corners, int6
   s.face_offsets.push_back(static_cast<int64_t>(s.face_indices.size()));
 }
 
-PolygonSoup parse_binary(const std::string& bytes, uint32_t n, const std::string& path) {
+PolygonSoup parse_binary(std::string_view bytes, uint32_t n, const std::string& path) {
   PolygonSoup s;
   s.face_offsets.push_back(0);
   VertexWelder welder(s);
@@ -67,7 +67,7 @@ PolygonSoup parse_binary(const std::string& bytes, uint32_t n, const std::string
   return s;
 }
 
-PolygonSoup parse_ascii(const std::string& bytes, const std::string& path) {
+PolygonSoup parse_ascii(std::string_view bytes, const std::string& path) {
   PolygonSoup s;
   s.face_offsets.push_back(0);
   VertexWelder welder(s);
@@ -104,13 +104,13 @@ PolygonSoup parse_ascii(const std::string& bytes, const std::string& path) {
 
 }  // namespace
 
-PolygonSoup parse_stl(const std::string& bytes, const std::string& path) {
+PolygonSoup parse_stl(std::string_view bytes, const std::string& path) {
   if (bytes.size() >= 84) {
     uint32_t n = 0;
     std::memcpy(&n, bytes.data() + 80, 4);
     if (bytes.size() == 84 + 50 * static_cast<uint64_t>(n)) return parse_binary(bytes, n, path);
   }
-  if (bytes.compare(0, 5, "solid") == 0) return parse_ascii(bytes, path);
+  if (without_bom(bytes).substr(0, 5) == "solid") return parse_ascii(bytes, path);
   if (bytes.size() >= 84) {
     uint32_t n = 0;
     std::memcpy(&n, bytes.data() + 80, 4);

@@ -42,31 +42,33 @@ bool is_point_cloud_file(const std::string& path) {
   return is_text_cloud(lower_extension(path)) || is_mesh_file(path);
 }
 
-PointCloud read_point_cloud(const std::string& path) {
-  const std::string ext = lower_extension(path);
+PointCloud parse_point_cloud(std::string_view bytes, const std::string& name) {
+  const std::string ext = lower_extension(name);
   if (ext == ".ply") {
     std::vector<double> normals;
-    PolygonSoup soup = detail::parse_ply(detail::read_file_bytes(path), path, &normals);
-    soup.source = path;
+    PolygonSoup soup = detail::parse_ply(bytes, name, &normals);
+    soup.source = name;
     if (soup.num_faces() > 0) return from_mesh(triangulate(std::move(soup), PolygonPolicy::FanTriangulate));
-    if (soup.num_vertices() == 0) detail::fail(path, "has no points (the vertex element is empty)");
+    if (soup.num_vertices() == 0) detail::fail(name, "has no points (the vertex element is empty)");
     PointCloud c;
-    c.source = path;
+    c.source = name;
     c.xyz = to_points(soup.vertices);
     if (!normals.empty()) c.normals = to_points(normals);
     return c;
   }
   if (is_text_cloud(ext)) {
-    const detail::TextCloud t = detail::parse_xyz(detail::read_file_bytes(path), path);
+    const detail::TextCloud t = detail::parse_xyz(bytes, name);
     PointCloud c;
-    c.source = path;
+    c.source = name;
     c.xyz = to_points(t.xyz);
     if (!t.normals.empty()) c.normals = to_points(t.normals);
     return c;
   }
-  if (is_mesh_file(path)) return from_mesh(read_mesh(path, {PolygonPolicy::FanTriangulate}));
-  detail::fail(path, "unknown point-cloud format '", ext, "' (expected .ply, .xyz, .txt, .pts, .obj, .off or .stl)");
+  if (is_mesh_file(name)) return from_mesh(triangulate(parse_polygons(bytes, name), PolygonPolicy::FanTriangulate));
+  detail::fail(name, "unknown point-cloud format '", ext, "' (expected .ply, .xyz, .txt, .pts, .obj, .off or .stl)");
 }
+
+PointCloud read_point_cloud(const std::string& path) { return parse_point_cloud(detail::read_file_bytes(path), path); }
 
 void validate_point_cloud(const Tensor& xyz, int64_t min_points, const std::string& source) {
   GEOGRAD_CHECK_AS(IoError, xyz.defined() && xyz.dim() == 2 && xyz.size(1) == 3 && xyz.dtype() == DType::F32, source,

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to the point-cloud reader (point_io.cpp, point_io_xyz.cpp).
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace geograd::io::detail {
@@ -11,6 +12,6 @@ struct TextCloud {
 };
 
 // "x y z [nx ny nz]" rows separated by whitespace and/or commas.
-TextCloud parse_xyz(const std::string& bytes, const std::string& path);
+TextCloud parse_xyz(std::string_view bytes, const std::string& path);
 
 }  // namespace geograd::io::detail

@@ -24,7 +24,7 @@ bool next_field(std::string_view& s, std::string_view& field) {
 
 }  // namespace
 
-TextCloud parse_xyz(const std::string& bytes, const std::string& path) {
+TextCloud parse_xyz(std::string_view bytes, const std::string& path) {
   TextCloud out;
   LineReader lines(bytes);
   std::string_view line, field;

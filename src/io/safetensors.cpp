@@ -79,7 +79,7 @@ void read_exactly(std::FILE* f, uint64_t offset, void* dst, uint64_t n, const st
 // --- header parsing -----------------------------------------------------------
 
 // nlohmann keeps the last of repeated keys silently; the format forbids them.
-json parse_json_rejecting_duplicates(const std::string& text, const std::string& path) {
+json parse_json_rejecting_duplicates(std::string_view text, const std::string& path) {
   std::vector<std::set<std::string>> keys;  // one set per open object
   std::string top_key;
   auto callback = [&](int depth, json::parse_event_t ev, json& parsed) {
@@ -178,25 +178,28 @@ void check_layout(const std::map<std::string, TensorEntry>& tensors, uint64_t da
                     " trailing bytes that no tensor covers");
 }
 
-SafetensorsHeader parse_header(std::FILE* f, uint64_t size, const std::string& path) {
+// N from the first 8 bytes of a file of `size` bytes, checked against that size.
+uint64_t header_length(std::string_view first_bytes, uint64_t size, const std::string& path) {
   SAFETENSORS_CHECK(size > 0, path, "empty file (0 bytes); not a safetensors file");
-  SAFETENSORS_CHECK(size >= 8, path, "truncated: ", size, " bytes, too short for the 8-byte header length");
-  unsigned char len_bytes[8];
-  read_exactly(f, 0, len_bytes, 8, path);
+  SAFETENSORS_CHECK(size >= 8 && first_bytes.size() >= 8, path, "truncated: ", size,
+                    " bytes, too short for the 8-byte header length");
   uint64_t n = 0;
-  for (int i = 7; i >= 0; --i) n = (n << 8) | len_bytes[i];
+  for (int i = 7; i >= 0; --i) n = (n << 8) | static_cast<unsigned char>(first_bytes[i]);
   SAFETENSORS_CHECK(n <= kMaxSafetensorsHeader, path, "header length ", n, " exceeds the limit of ",
                     kMaxSafetensorsHeader, " bytes; not a safetensors file?");
   SAFETENSORS_CHECK(n <= size - 8, path, "truncated: the header length is ", n, " bytes but only ", size - 8,
                     " bytes follow it");
-  std::string text(n, '\0');
-  read_exactly(f, 8, text.data(), n, path);
+  return n;
+}
+
+// `text`: the N header bytes of a file of `size` bytes.
+SafetensorsHeader parse_header(std::string_view text, uint64_t size, const std::string& path) {
   SAFETENSORS_CHECK(!text.empty() && text[0] == '{', path, "header does not start with '{'; not a safetensors file?");
   const json j = parse_json_rejecting_duplicates(text, path);
   SAFETENSORS_CHECK(j.is_object(), path, "header is not a JSON object");
 
   SafetensorsHeader h;
-  h.data_start = 8 + n;
+  h.data_start = 8 + text.size();
   for (const auto& [name, v] : j.items()) {
     if (name == "__metadata__")
       h.metadata = parse_metadata(v, path);
@@ -205,6 +208,27 @@ SafetensorsHeader parse_header(std::FILE* f, uint64_t size, const std::string& p
   }
   check_layout(h.tensors, size - h.data_start, path);
   return h;
+}
+
+SafetensorsHeader read_header(std::FILE* f, uint64_t size, const std::string& path) {
+  char len_bytes[8] = {};
+  if (size >= 8) read_exactly(f, 0, len_bytes, 8, path);
+  std::string text(header_length(std::string_view(len_bytes, 8), size, path), '\0');
+  read_exactly(f, 8, text.data(), text.size(), path);
+  return parse_header(text, size, path);
+}
+
+// The tensors of a checked header; copy(file_offset, destination, bytes) fetches their data.
+template <class CopyBytes>
+TensorFile load_tensors(SafetensorsHeader h, CopyBytes copy) {
+  TensorFile out;
+  out.metadata = std::move(h.metadata);
+  for (const auto& [name, e] : h.tensors) {
+    Tensor t = Tensor::empty(e.shape, e.dtype);
+    copy(h.data_start + e.begin, t.raw_data(), e.end - e.begin);
+    out.tensors.emplace(name, std::move(t));
+  }
+  return out;
 }
 
 // --- writing ----------------------------------------------------------------
@@ -275,21 +299,22 @@ const char* safetensors_dtype_name(DType dtype) {
 SafetensorsHeader read_safetensors_header(const std::string& path) {
   uint64_t size = 0;
   FilePtr f = open_for_reading(path, &size);
-  return parse_header(f.get(), size, path);
+  return read_header(f.get(), size, path);
 }
 
 TensorFile read_safetensors(const std::string& path) {
   uint64_t size = 0;
   FilePtr f = open_for_reading(path, &size);
-  SafetensorsHeader h = parse_header(f.get(), size, path);
-  TensorFile out;
-  out.metadata = std::move(h.metadata);
-  for (const auto& [name, e] : h.tensors) {
-    Tensor t = Tensor::empty(e.shape, e.dtype);
-    read_exactly(f.get(), h.data_start + e.begin, t.raw_data(), e.end - e.begin, path);
-    out.tensors.emplace(name, std::move(t));
-  }
-  return out;
+  return load_tensors(read_header(f.get(), size, path), [&](uint64_t offset, void* dst, uint64_t n) {
+    read_exactly(f.get(), offset, dst, n, path);
+  });
+}
+
+TensorFile parse_safetensors(std::string_view bytes, const std::string& name) {
+  const uint64_t n = header_length(bytes, bytes.size(), name);
+  return load_tensors(parse_header(bytes.substr(8, n), bytes.size(), name), [&](uint64_t offset, void* dst, uint64_t count) {
+    if (count > 0) std::memcpy(dst, bytes.data() + offset, count);
+  });
 }
 
 void write_safetensors(const std::string& path, const TensorFile& file) {

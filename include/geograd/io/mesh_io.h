@@ -19,9 +19,12 @@
 //   STL: ascii or binary (told apart by the binary size rule 84 + 50 n);
 //        corners are merged into vertices by exact coordinates, first
 //        appearance first.
+// Text files may start with a UTF-8 byte-order mark.
 // Every problem is a geograd::IoError naming the file (and line or element)
-// and what is wrong: missing or empty file, no faces, a face with fewer than 3
-// corners, an index out of range, a NaN/inf coordinate, a truncated file.
+// and what is wrong: missing, empty or non-regular file (a FIFO, a device), no
+// faces, a face with fewer than 3 corners, an index out of range, a NaN/inf
+// coordinate, a truncated file, OFF or PLY data beyond the counts its header
+// declares, or counts too large for the file's size.
 //
 // Faces with more than 3 corners: MeshCNN requires triangles, so read_mesh
 // refuses them by default (naming the first such face). With
@@ -29,6 +32,7 @@
 // (c0, c{i}, c{i+1}) and a warning is recorded in TriangleSoup::warnings.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace geograd::io {
@@ -65,6 +69,9 @@ bool is_mesh_file(const std::string& path);
 
 // Format chosen by the extension. Throws IoError.
 PolygonSoup read_polygons(const std::string& path);
+// read_polygons on bytes already in memory: `name` stands for the file (its
+// extension picks the format, messages start with it).
+PolygonSoup parse_polygons(std::string_view bytes, const std::string& name);
 TriangleSoup read_mesh(const std::string& path, const MeshReadOptions& options = {});
 // The second half of read_mesh, for callers that already hold polygons.
 TriangleSoup triangulate(PolygonSoup soup, PolygonPolicy policy);

@@ -11,6 +11,7 @@
 // Every problem is an IoError naming the file and, for text, the line.
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "geograd/io/mesh_io.h"
 #include "geograd/tensor/tensor.h"
@@ -29,6 +30,8 @@ struct PointCloud {
 bool is_point_cloud_file(const std::string& path);
 
 PointCloud read_point_cloud(const std::string& path);
+// read_point_cloud on bytes already in memory; `name` stands for the file.
+PointCloud parse_point_cloud(std::string_view bytes, const std::string& name);
 
 // The input check of the point-model data loaders, on (N, 3) float32
 // coordinates: at least min_points points, all finite, and not all in one place

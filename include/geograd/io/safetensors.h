@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
 
 #include "geograd/tensor/tensor.h"
 
@@ -41,6 +42,8 @@ inline constexpr uint64_t kMaxSafetensorsHeader = 100'000'000;
 SafetensorsHeader read_safetensors_header(const std::string& path);
 // Reads the whole file. Throws IoError.
 TensorFile read_safetensors(const std::string& path);
+// read_safetensors on a whole file's bytes in memory; `name` stands for the file.
+TensorFile parse_safetensors(std::string_view bytes, const std::string& name);
 // Writes atomically through io::write_atomically (temp file beside the target,
 // then rename). Tensors are laid out as the reference writer does (by dtype, widest
 // first, then by name), so every tensor is naturally aligned and the output is
