@@ -28,6 +28,12 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
                                   ${CCACHE_PROGRAM})
 endif()
 
+option(GEOGRAD_FUZZ "Build only the libFuzzer harnesses of fuzz/ (clang; see scripts/fuzz.sh)" OFF)
+if(GEOGRAD_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 include(cmake/geograd_flags.cmake)
 include(cmake/geograd_dependencies.cmake)
 
@@ -78,6 +84,13 @@ if(GEOGRAD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
   add_subdirectory(tests/consumer)  # CMake-script tests: no test executable of their own
+  # The fuzz/ harnesses keep building and run: their own clang tree, 3 s each.
+  find_program(GEOGRAD_FUZZ_CXX clang++-14)
+  if(GEOGRAD_FUZZ_CXX)
+    add_test(NAME fuzz.harnesses COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh all 3)
+    set_tests_properties(fuzz.harnesses PROPERTIES LABELS fuzz TIMEOUT 900
+      ENVIRONMENT "FUZZ_BUILD_DIR=${PROJECT_BINARY_DIR}/fuzz;FUZZ_CXX=${GEOGRAD_FUZZ_CXX}")
+  endif()
 endif()
 if(GEOGRAD_BUILD_BENCH)
   add_subdirectory(bench)

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libopenmesh-dev libcgal-dev libgmp-dev libmpfr-dev libflann-dev liblz4-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   libjemalloc2 python3 xz-utils
+  clang-14 libfuzzer-14-dev lld-14  # the fuzz/ harnesses (scripts/fuzz.sh)
 )
 
 missing=()
