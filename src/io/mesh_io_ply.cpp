@@ -3,6 +3,7 @@
 // `face` element (and nx/ny/nz when the caller asks: point clouds); every other
 // element and property is read past and dropped.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -169,6 +170,10 @@ PlyHeader parse_header(std::string_view bytes, const std::string& path) {
   return h;
 }
 
+// Checked before any cast to an integer: list lengths and indices may come as
+// floats, and casting NaN or a float beyond the integer's range is undefined.
+bool whole_number_upto(double v, double max) { return v >= 0 && v <= max && v == std::floor(v); }
+
 int find_property(const PlyElement& e, std::initializer_list<const char*> names) {
   for (size_t i = 0; i < e.properties.size(); ++i) {
     for (const char* n : names) {
@@ -228,7 +233,7 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& path, std::vect
         }
         double count = 0;
         if (!data.read(prop.count_type, count)) truncated(row);
-        if (count < 0 || count != static_cast<double>(static_cast<int64_t>(count))) {
+        if (!whole_number_upto(count, 4294967295.0)) {
           fail(path, "element '", e.name, "' row ", row, ": bad list length ", count);
         }
         const bool keep = static_cast<int>(p) == corners;
@@ -236,7 +241,7 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& path, std::vect
         for (int64_t c = 0; c < static_cast<int64_t>(count); ++c) {
           if (!data.read(prop.type, value)) truncated(row);
           if (keep) {
-            if (value < 0 || value > 2147483647.0 || value != static_cast<double>(static_cast<int64_t>(value))) {
+            if (!whole_number_upto(value, 2147483647.0)) {
               fail(path, "face ", row, ": '", value, "' is not a vertex index");
             }
             s.face_indices.push_back(static_cast<int32_t>(value));

@@ -130,5 +130,24 @@ TEST(ReaderInputChecks, HeaderCountsAreBoundedByTheFileSize) {
   expect_io_error([&] { read_mesh(off); }, {off, "declares 2000000000 vertices and 2000000000 faces", "1028 bytes"});
 }
 
+// Found by fuzz_ply: a float list length or index beyond int64 (or NaN) was cast to
+// an integer before its range was checked (undefined; UBSan stops the sanitized tests).
+TEST(ReaderInputChecks, PlyListLengthsAndIndicesOutsideTheIntegersAreRefused) {
+  ScratchDir dir;
+  const std::string path = dir.file("float_list.ply");
+  std::string header = kPlyHeader;
+  header.replace(header.find("list uchar int"), 14, "list float int");
+  for (const char* row : {"1e30 0 1 2", "nan 0 1 2", "-inf 0 1 2"}) {
+    SCOPED_TRACE(row);
+    write_bytes(path, header + "0 0 0\n1 0 0\n0 1 0\n" + row + "\n");
+    expect_io_error([&] { read_mesh(path); }, {path, "element 'face' row 0: bad list length"});
+  }
+  for (const char* index : {"1e30", "nan", "-1e30", "2147483648"}) {
+    SCOPED_TRACE(index);
+    write_bytes(path, kPlyHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1 " + index + "\n");
+    expect_io_error([&] { read_mesh(path); }, {path, "face 0", "is not a vertex index"});
+  }
+}
+
 }  // namespace
 }  // namespace geograd::io
