@@ -16,6 +16,8 @@ if(NOT GEOGRAD_PORTABLE)
   list(APPEND GEOGRAD_PUBLIC_FLAGS -march=native)
 endif()
 if(GEOGRAD_SANITIZE)
-  list(APPEND GEOGRAD_PUBLIC_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  list(APPEND GEOGRAD_PUBLIC_LINK_FLAGS -fsanitize=address,undefined)
+  # GCC leaves float-cast-overflow (a NaN or out-of-range float cast to an integer) out of "undefined".
+  list(APPEND GEOGRAD_PUBLIC_FLAGS -fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                                   -fno-sanitize-recover=undefined,float-cast-overflow)
+  list(APPEND GEOGRAD_PUBLIC_LINK_FLAGS -fsanitize=address,undefined,float-cast-overflow)
 endif()
