@@ -64,8 +64,8 @@ PolygonSoup parse_obj(std::string_view bytes, const std::string& path) {
   for (int64_t f = 0; f < s.num_faces(); ++f) {
     for (int64_t c = s.face_offsets[f]; c < s.face_offsets[f + 1]; ++c) {
       if (s.face_indices[c] >= s.num_vertices()) {
-        fail(path, "line ", face_line[f], ": vertex index ", int64_t{s.face_indices[c]} + 1, " is out of range (the file has ",
-             s.num_vertices(), " vertices)");
+        fail(path, "line ", face_line[f], ": vertex index ", int64_t{s.face_indices[c]} + 1,
+             " is out of range (the file has ", s.num_vertices(), " vertices)");
       }
     }
   }

@@ -312,7 +312,8 @@ TensorFile read_safetensors(const std::string& path) {
 
 TensorFile parse_safetensors(std::string_view bytes, const std::string& name) {
   const uint64_t n = header_length(bytes, bytes.size(), name);
-  return load_tensors(parse_header(bytes.substr(8, n), bytes.size(), name), [&](uint64_t offset, void* dst, uint64_t count) {
+  SafetensorsHeader h = parse_header(bytes.substr(8, n), bytes.size(), name);
+  return load_tensors(std::move(h), [&](uint64_t offset, void* dst, uint64_t count) {
     if (count > 0) std::memcpy(dst, bytes.data() + offset, count);
   });
 }

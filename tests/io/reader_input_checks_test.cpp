@@ -38,7 +38,8 @@ TEST(ReaderInputChecks, OffDataBeyondTheDeclaredCountsIsAnError) {
   ScratchDir dir;
   const std::string path = dir.file("extra.off");
   write_bytes(path, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 2 1 0\n");
-  expect_io_error([&] { read_mesh(path); }, {path, "line 7", "declares 3 vertices and 1 faces but the file holds more"});
+  expect_io_error([&] { read_mesh(path); },
+                  {path, "line 7", "declares 3 vertices and 1 faces but the file holds more"});
   // Blank lines and comments after the last face are not data.
   write_bytes(path, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\n# end\n  \n");
   EXPECT_EQ(read_mesh(path).num_faces(), 1);
@@ -89,7 +90,8 @@ TEST(ReaderInputChecks, ObjIndicesPastInt32AreRangeErrorsWithTheirValue) {
   for (const char* index : {"2147483648", "2147483649", "99999999999999999999", "-99999999999999999999"}) {
     SCOPED_TRACE(index);
     write_bytes(path, std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 ") + index + "\n");
-    expect_io_error([&] { read_mesh(path); }, {path, "line 4", std::string("vertex index ") + index + " is out of range"});
+    expect_io_error([&] { read_mesh(path); },
+                    {path, "line 4", std::string("vertex index ") + index + " is out of range"});
   }
 }
 
