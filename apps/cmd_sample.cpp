@@ -3,6 +3,7 @@
 // seeds and normalisation), written as one safetensors file for the PyTorch peer
 // scripts (layout in models/sample_export.h).
 #include <limits>
+#include <map>
 #include <memory>
 #include <ostream>
 
@@ -25,7 +26,8 @@ Command add_sample_command(CLI::App& app, const Globals& globals) {
   sub->add_option("--points", opt->req.num_points, "Points per cloud")->check(number_in(1, std::numeric_limits<double>::infinity()));
   sub->add_option("--seed", opt->req.seed, "Sampling seed (as `train --seed`)")->check(seed_value());
   sub->add_option("--task", opt->req.task, "cls: <class>/ folders; seg: MeshCNN segmentation layout")
-      ->check(CLI::IsMember({"cls", "seg"}));
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, models::Task>{{"cls", models::Task::Classification}, {"seg", models::Task::Segmentation}}));
   sub->add_flag("--json", opt->json, "Print the counts as JSON");
   return {sub, [opt, &globals] {
             const models::SampleSummary s = models::write_sampled_dataset(opt->req);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <iostream>
 #include <limits>
+#include <new>
 #include <thread>
 #include <string>
 #include <vector>
@@ -108,6 +109,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "geograd: usage error: " << one_line(e.what()) << "\nRun 'geograd --help' for usage.\n";
     return kExitUsage;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "geograd: error: out of memory (the input or the model needs more than this machine has)\n";
+    return kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "geograd: error: " << one_line(e.what()) << "\n";
     return kExitFailure;

@@ -34,14 +34,14 @@ struct Workload {
     const Preset& p = find_preset(preset);
     net = p.net;
     recipe = p.recipe;
-    const models::Dataset d = net.task == TaskKind::Classification ? models::list_classification(root, "train")
+    const models::Dataset d = net.task == models::Task::Classification ? models::list_classification(root, "train")
                                                                     : models::list_segmentation(root, "train");
     net.nclasses = d.num_classes();
     for (int i = 0; i < batch; ++i) paths.push_back(d.samples[i * (d.samples.size() / batch)].path);
     stats = mesh::compute_feature_stats(paths, net.ninput_edges, net.feature_mode);
     for (const std::string& path : paths) inputs.push_back(prepare_input(path, net, stats));
     for (int i = 0; i < batch; ++i) {
-      if (net.task == TaskKind::Classification) {
+      if (net.task == models::Task::Classification) {
         labels.push_back(i % net.nclasses);
         continue;
       }
@@ -56,7 +56,7 @@ struct Workload {
   }
   Tensor target() const {
     const int64_t B = static_cast<int64_t>(inputs.size());
-    return net.task == TaskKind::Classification ? Tensor::from_vector(labels, {B})
+    return net.task == models::Task::Classification ? Tensor::from_vector(labels, {B})
                                                 : Tensor::from_vector(labels, {B, net.ninput_edges});
   }
 };

@@ -188,11 +188,10 @@ Dataset list_segmentation(const std::string& root, const std::string& split, con
   return d;
 }
 
-Dataset list_point_split(const std::string& root, const std::string& split, const std::string& task) {
+Dataset list_point_split(const std::string& root, const std::string& split, Task task) {
   GEOGRAD_CHECK(split == "train" || split == "test", "the split must be 'train' or 'test', got '", split, "'");
   GEOGRAD_CHECK_AS(IoError, fs::is_directory(root), root, ": no such directory");
-  if (task == "seg") return list_segmentation(root, split);
-  GEOGRAD_CHECK(task == "cls", "unknown task '", task, "' (cls or seg)");
+  if (task == Task::Segmentation) return list_segmentation(root, split);
   const fs::path prefix = split_list_prefix(root);
   if (!prefix.empty()) return listed_split(root, prefix, split);
   const std::vector<std::string> class_dirs = sorted_folders(root);

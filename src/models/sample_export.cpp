@@ -5,6 +5,7 @@
 
 #include "geograd/core/error.h"
 #include "geograd/io/safetensors.h"
+#include "geograd/models/points/config_json.h"
 #include "geograd/models/points/data.h"
 
 namespace geograd::models {
@@ -23,7 +24,7 @@ SampleSummary write_sampled_dataset(const SampleRequest& req) {
   const std::vector<PointExample> test = points::load_split(test_list, req.task, o);
   all.insert(all.end(), test.begin(), test.end());
   const int64_t S = static_cast<int64_t>(all.size()), N = req.num_points;
-  const bool seg = req.task == "seg";
+  const bool seg = req.task == Task::Segmentation;
   const bool normals = std::all_of(all.begin(), all.end(), [](const PointExample& e) { return !e.normals.empty(); });
 
   io::TensorFile file;
@@ -43,7 +44,7 @@ SampleSummary write_sampled_dataset(const SampleRequest& req) {
   }
   file.tensors = {{"points", points}, {"labels", labels}, {"split", split}};
   if (normals) file.tensors["normals"] = nrm;
-  file.metadata = {{"task", req.task},
+  file.metadata = {{"task", points::task_code(req.task)},
                    {"num_points", std::to_string(N)},
                    {"seed", std::to_string(req.seed)},
                    {"classes", nlohmann::json(train_list.classes).dump()},

@@ -41,9 +41,10 @@ void* cached_alloc(size_t bytes) {
   Cache& c = cache();
   {
     std::lock_guard<std::mutex> lock(c.mutex);
-    GEOGRAD_CHECK(c.live_limit < 0 || c.stats.live_bytes + static_cast<int64_t>(cls) <= c.live_limit,
-                  "a tensor of ", bytes, " bytes would pass the allocation limit of ",
-                  c.live_limit - c.stats.live_bytes, " more bytes");
+    GEOGRAD_CHECK_AS(AllocationLimitExceeded,
+                     c.live_limit < 0 || c.stats.live_bytes + static_cast<int64_t>(cls) <= c.live_limit,
+                     "a tensor of ", bytes, " bytes would pass the allocation limit of ",
+                     c.live_limit - c.stats.live_bytes, " more bytes");
     c.stats.live_bytes += static_cast<int64_t>(cls);
     auto it = c.free_lists.find(cls);
     if (it != c.free_lists.end() && !it->second.empty()) {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "geograd/models/dgcnn/networks.h"
+#include "geograd/models/points/config_json.h"
 #include "geograd/models/points/train.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/loss.h"
@@ -36,7 +37,7 @@ struct OneEdgeConv : dgcnn::DgcnnNetwork {
 mp::PointModelConfig small_config(const std::string& task, int classes, int k, int emb_dims) {
   mp::PointModelConfig c;
   c.architecture = "dgcnn";
-  c.task = task;
+  c.task = mp::parse_task_code(task);
   c.num_classes = classes;
   c.k = k;
   c.emb_dims = emb_dims;

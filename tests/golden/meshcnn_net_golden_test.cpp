@@ -24,7 +24,7 @@ namespace {
 NetConfig config_of(const io::TensorFile& file, const std::string& name) {
   const auto json = nlohmann::json::parse(file.metadata.at("config"));
   NetConfig c;
-  c.task = name == "segmenter" ? models::meshcnn::TaskKind::Segmentation : models::meshcnn::TaskKind::Classification;
+  c.task = name == "segmenter" ? models::Task::Segmentation : models::Task::Classification;
   c.ninput_edges = json["ninput_edges"];
   c.ncf = json["ncf"].get<std::vector<int64_t>>();
   c.pool_res = json["pool_res"].get<std::vector<int64_t>>();

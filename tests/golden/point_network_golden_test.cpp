@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "geograd/models/pointnet/pointnet.h"
+#include "geograd/models/points/config_json.h"
 #include "geograd/models/pointnet/pointnet2.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/reduce.h"
@@ -22,7 +23,7 @@ namespace {
 mp::PointModelConfig config(const std::string& architecture, const std::string& task, int classes, int points) {
   mp::PointModelConfig c;
   c.architecture = architecture;
-  c.task = task;
+  c.task = mp::parse_task_code(task);
   c.num_classes = classes;
   c.num_points = points;
   c.dropout = 0;  // random: off on both sides

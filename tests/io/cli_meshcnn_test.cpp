@@ -90,8 +90,10 @@ TEST_F(CliMeshcnn, RepairedMeshesAreNamedInAWarning) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.err, "geograd: warning: " + broken + ": dropped 1 face")) << r.err;
   const nlohmann::json j = json_of(seg, "fp32");
-  ASSERT_EQ(j["warnings"].size(), 2u);  // the third face, and the vertex it leaves alone
+  // The third face, the vertex it leaves alone, and a mesh far below the model's resolution.
+  ASSERT_EQ(j["warnings"].size(), 3u);
   EXPECT_TRUE(contains(j["warnings"][0].get<std::string>(), "third faces on an edge"));
+  EXPECT_TRUE(contains(j["warnings"][2].get<std::string>(), "under half the model's input size of 2280"));
   r = run(seg, "--threads 1 --quiet");
   EXPECT_EQ(r.err, "");
 

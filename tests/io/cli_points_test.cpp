@@ -240,7 +240,7 @@ TEST_F(CliPoints, SampleWritesTheTrainingPointsForPeers) {
   models::points::CloudOptions o;
   o.num_points = 128;
   o.seed = 3;
-  const auto first = models::list_point_split(kShrec, "train", "cls").samples.front();
+  const auto first = models::list_point_split(kShrec, "train", geograd::models::Task::Classification).samples.front();
   const std::vector<float> expected = models::points::load_cloud(first.path, o).xyz;
   const float* p = f.tensors.at("points").data<float>();
   EXPECT_TRUE(std::equal(expected.begin(), expected.end(), p));

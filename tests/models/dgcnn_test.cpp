@@ -9,6 +9,7 @@
 #include <set>
 
 #include "geograd/core/random.h"
+#include "geograd/models/points/config_json.h"
 #include "geograd/models/dgcnn/networks.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/index.h"
@@ -35,7 +36,7 @@ namespace {
 mp::PointModelConfig config(const std::string& task, int classes, int k = 20) {
   mp::PointModelConfig c;
   c.architecture = "dgcnn";
-  c.task = task;
+  c.task = mp::parse_task_code(task);
   c.num_classes = classes;
   c.k = k;
   return c;

@@ -116,7 +116,7 @@ TEST(MeshCnnConfig, PresetsFollowTheReferenceTrainScripts) {
     EXPECT_EQ(p.recipe.niter_decay, w.niter_decay) << w.name;
     EXPECT_EQ(p.net.ninput_edges, w.ninput) << w.name;
     EXPECT_EQ(p.net.pool_res, w.pool_res) << w.name;
-    const bool seg = p.net.task == TaskKind::Segmentation;
+    const bool seg = p.net.task == models::Task::Segmentation;
     EXPECT_EQ(p.net.ncf, seg ? std::vector<int64_t>({32, 64, 128, 256}) : std::vector<int64_t>({64, 128, 256, 256}))
         << w.name;
     EXPECT_EQ(p.net.resblocks, seg ? 3 : 1) << w.name;

@@ -136,7 +136,7 @@ TEST(PointNet2, ClassifierShapesOnSmallClouds) {
 
 TEST(PointNet2, SegmenterShapesWithCategory) {
   PointModelConfig c = config("pointnet2_ssg", 6, 64);
-  c.task = "seg";
+  c.task = geograd::models::Task::Segmentation;
   c.num_categories = 4;
   c.input_features = 3;
   PointNet2Segmenter net(c);

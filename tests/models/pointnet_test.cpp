@@ -183,7 +183,7 @@ TEST(PointNetClassifier, OverfitsAFixedBatch) {
 
 TEST(PointNetSegmenter, ForwardShapesWithCategory) {
   PointModelConfig c = cls_config(7);
-  c.task = "seg";
+  c.task = geograd::models::Task::Segmentation;
   c.num_categories = 3;
   PointNetSegmenter net(c);
   PointBatch b = random_batch(2, 24, 5);
@@ -196,7 +196,7 @@ TEST(PointNetSegmenter, ForwardShapesWithCategory) {
 
 TEST(PointNetSegmenter, OverfitsAFixedBatch) {
   PointModelConfig c = cls_config(3);
-  c.task = "seg";
+  c.task = geograd::models::Task::Segmentation;
   c.dropout = 0.0;
   manual_seed(13);
   PointNetSegmenter net(c);

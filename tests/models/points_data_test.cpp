@@ -34,8 +34,8 @@ void write_text(const std::string& path, const std::string& text) { std::ofstrea
 }  // namespace
 
 TEST(PointData, ListsShrecMiniInMeshCnnLayout) {
-  const models::Dataset train = models::list_point_split(kShrec, "train", "cls");
-  const models::Dataset test = models::list_point_split(kShrec, "test", "cls");
+  const models::Dataset train = models::list_point_split(kShrec, "train", geograd::models::Task::Classification);
+  const models::Dataset test = models::list_point_split(kShrec, "test", geograd::models::Task::Classification);
   EXPECT_EQ(train.classes, (std::vector<std::string>{"alien", "glasses", "hand", "octopus", "pliers", "shark"}));
   EXPECT_EQ(train.samples.size(), 96u);
   EXPECT_EQ(test.samples.size(), 24u);
@@ -51,8 +51,8 @@ TEST(PointData, FlatClassFoldersSplitEveryFifthFileToTest) {
     std::filesystem::create_directories(dir.path() / c);
     for (int i = 0; i < 7; ++i) write_text((dir.path() / c / (std::string(c) + std::to_string(i) + ".txt")).string(), "0,0,0\n");
   }
-  const models::Dataset train = models::list_point_split(dir.path().string(), "train", "cls");
-  const models::Dataset test = models::list_point_split(dir.path().string(), "test", "cls");
+  const models::Dataset train = models::list_point_split(dir.path().string(), "train", geograd::models::Task::Classification);
+  const models::Dataset test = models::list_point_split(dir.path().string(), "test", geograd::models::Task::Classification);
   EXPECT_EQ(train.classes, (std::vector<std::string>{"a", "b"}));
   ASSERT_EQ(test.samples.size(), 2u);  // position 4 of each class's 7 files
   EXPECT_EQ(test.samples[0].name, "a4");
@@ -72,8 +72,8 @@ TEST(PointData, ModelNetSplitListsDefineClassesLabelsAndFiles) {
   write_text((dir.path() / "modelnet10_shape_names.txt").string(), "night_stand\r\nbed\r\nsofa\r\n");
   write_text((dir.path() / "modelnet10_train.txt").string(), "night_stand_0002\nbed_0003\nnight_stand_0001\n\n");
   write_text((dir.path() / "modelnet10_test.txt").string(), "bed_0005\n");
-  const models::Dataset train = models::list_point_split(dir.path().string(), "train", "cls");
-  const models::Dataset test = models::list_point_split(dir.path().string(), "test", "cls");
+  const models::Dataset train = models::list_point_split(dir.path().string(), "train", geograd::models::Task::Classification);
+  const models::Dataset test = models::list_point_split(dir.path().string(), "test", geograd::models::Task::Classification);
   EXPECT_EQ(train.classes, (std::vector<std::string>{"night_stand", "bed", "sofa"}));
   EXPECT_EQ(test.classes, train.classes);
   ASSERT_EQ(train.samples.size(), 3u);
@@ -86,21 +86,21 @@ TEST(PointData, ModelNetSplitListsDefineClassesLabelsAndFiles) {
   EXPECT_EQ(test.samples[0].label, 1);
 
   write_text((dir.path() / "modelnet10_test.txt").string(), "bed_0005\nbed_0009\n");
-  expect_io_error([&] { models::list_point_split(dir.path().string(), "test", "cls"); },
+  expect_io_error([&] { models::list_point_split(dir.path().string(), "test", geograd::models::Task::Classification); },
                   {"modelnet10_test.txt line 2", "bed_0009.txt is missing"});
   write_text((dir.path() / "modelnet10_test.txt").string(), "chair_0001\n");
-  expect_io_error([&] { models::list_point_split(dir.path().string(), "test", "cls"); },
+  expect_io_error([&] { models::list_point_split(dir.path().string(), "test", geograd::models::Task::Classification); },
                   {"modelnet10_test.txt line 1", "'chair_0001' is not <class>_<id>"});
   for (const char* f : {"modelnet40_shape_names.txt", "modelnet40_train.txt", "modelnet40_test.txt"})
     write_text((dir.path() / f).string(), "bed\n");
-  expect_io_error([&] { models::list_point_split(dir.path().string(), "train", "cls"); },
+  expect_io_error([&] { models::list_point_split(dir.path().string(), "train", geograd::models::Task::Classification); },
                   {"2 sets of split lists", "modelnet10_*", "modelnet40_*"});
 }
 
 TEST(PointData, ModelNetSubsetFollowsItsListsAndNamesTheMissingTestShape) {
   const std::string root = std::string(GEOGRAD_SHARED_DATA) + "/modelnet40_normal_resampled_subset";
   if (!std::filesystem::is_directory(root)) GTEST_SKIP() << root << " is not staged";
-  const models::Dataset train = models::list_point_split(root, "train", "cls");
+  const models::Dataset train = models::list_point_split(root, "train", geograd::models::Task::Classification);
   EXPECT_EQ(train.classes.size(), 40u);  // "door" has no folder, yet keeps its label
   EXPECT_EQ(train.classes[13], "door");
   EXPECT_EQ(train.samples.size(), 113u);
@@ -108,12 +108,12 @@ TEST(PointData, ModelNetSubsetFollowsItsListsAndNamesTheMissingTestShape) {
   EXPECT_EQ(ex.xyz.size(), 3u * 1024);
   EXPECT_EQ(ex.normals.size(), 3u * 1024);  // the x,y,z,nx,ny,nz rows carry normals
   // The subset's cut-down test list names one shape it does not hold.
-  expect_io_error([&] { models::list_point_split(root, "test", "cls"); },
+  expect_io_error([&] { models::list_point_split(root, "test", geograd::models::Task::Classification); },
                   {"modelnet40_test.txt line 1", "airplane_0627"});
 }
 
 TEST(PointData, MeshSamplingIsDeterministicPerFileAndNormalised) {
-  const models::Dataset train = models::list_point_split(kShrec, "train", "cls");
+  const models::Dataset train = models::list_point_split(kShrec, "train", geograd::models::Task::Classification);
   const std::string path = train.samples[3].path;
   const PointExample a = load_cloud(path, options(512, 1)), b = load_cloud(path, options(512, 1));
   const PointExample c = load_cloud(path, options(512, 2));
@@ -134,8 +134,8 @@ TEST(PointData, MeshSamplingIsDeterministicPerFileAndNormalised) {
 }
 
 TEST(PointData, SplitLoadsEveryFileOnceWithLabels) {
-  const models::Dataset test = models::list_point_split(kShrec, "test", "cls");
-  const std::vector<PointExample> clouds = load_split(test, "cls", options(64, 5));
+  const models::Dataset test = models::list_point_split(kShrec, "test", geograd::models::Task::Classification);
+  const std::vector<PointExample> clouds = load_split(test, geograd::models::Task::Classification, options(64, 5));
   ASSERT_EQ(clouds.size(), 24u);
   for (size_t i = 0; i < clouds.size(); ++i) {
     EXPECT_EQ(clouds[i].label, test.samples[i].label);
@@ -175,10 +175,10 @@ TEST(PointData, PointsTakeTheLabelOfTheFaceTheyLieOn) {
 }
 
 TEST(PointData, HumanSegMiniCarriesLabelsOfEveryPart) {
-  const models::Dataset test = models::list_point_split(kHuman, "test", "seg");
+  const models::Dataset test = models::list_point_split(kHuman, "test", geograd::models::Task::Segmentation);
   ASSERT_EQ(test.samples.size(), 4u);
   EXPECT_EQ(test.num_classes(), 8);
-  const std::vector<PointExample> clouds = load_split(test, "seg", options(2048, 0));
+  const std::vector<PointExample> clouds = load_split(test, geograd::models::Task::Segmentation, options(2048, 0));
   std::set<int32_t> seen;
   for (const PointExample& ex : clouds) {
     ASSERT_EQ(ex.point_labels.size(), 2048u);
@@ -286,7 +286,7 @@ TEST(PointAugment, So3RotationsAreProperAndUniform) {
 TEST(PointBatch, AugmentationIsPerExampleAndShuffleKeepsLabelsWithTheirPoints) {
   PointModelConfig c;
   c.architecture = "pointnet";
-  c.task = "seg";
+  c.task = geograd::models::Task::Segmentation;
   c.num_classes = 2;
   c.num_points = 40;
   Rng data(4);

@@ -6,6 +6,7 @@
 #include "geograd/core/random.h"
 #include "geograd/models/dgcnn/networks.h"
 #include "geograd/models/points/data.h"
+#include "geograd/models/points/config_json.h"
 #include "geograd/models/points/factory.h"
 #include "geograd/models/points/presets.h"
 #include "geograd/models/pointnet/pointnet.h"
@@ -41,9 +42,7 @@ TEST(PointFactory, EveryPresetBuildsItsArchitecture) {
   PointModelConfig bad = preset_config("dgcnn-cls", 4);
   bad.architecture = "pointnet3";
   EXPECT_THROW(make_point_network(bad), Error);
-  bad = preset_config("dgcnn-cls", 4);
-  bad.task = "detect";
-  EXPECT_THROW(make_point_network(bad), Error);
+  EXPECT_THROW(parse_task_code("detect"), Error);  // a checkpoint's task is cls or seg, nothing else
 }
 
 TEST(PointFactory, NetworksTakeTheBatchesTheDataCodeMakes) {
@@ -64,6 +63,6 @@ TEST(PointFactory, NetworksTakeTheBatchesTheDataCodeMakes) {
     NoGradGuard no_grad;
     const Batch b = make_batch({&clouds[0], &clouds[1]}, c);
     const Tensor out = net->forward(b.input);
-    EXPECT_EQ(out.shape(), c.task == "cls" ? (Shape{2, 3}) : (Shape{2, 32, 3})) << name;
+    EXPECT_EQ(out.shape(), c.task == geograd::models::Task::Classification ? (Shape{2, 3}) : (Shape{2, 32, 3})) << name;
   }
 }

@@ -45,7 +45,7 @@ TEST(PointPresets, AllSevenExistWithTheReferenceRecipes) {
   EXPECT_EQ(q.recipe.augment.scale_hi, 1.25);
   EXPECT_FALSE(q.recipe.augment.scale_per_axis);
   const PointPreset& s2 = find_point_preset("pointnet2-seg");
-  EXPECT_EQ(s2.config.task, "seg");
+  EXPECT_EQ(s2.config.task, geograd::models::Task::Segmentation);
   EXPECT_EQ(s2.recipe.epochs, 251);
   EXPECT_EQ(s2.recipe.bn_momentum_gamma, 0.5);
   EXPECT_TRUE(s2.recipe.xavier_set_abstractions);
@@ -171,7 +171,7 @@ PointExample line_cloud(std::vector<float> face_x, std::vector<int32_t> face_lab
 
 TEST(PointMetrics, FaceAccuracyLabelsEveryFaceByItsNearestPoint) {
   PointModelConfig c;
-  c.task = "seg", c.num_points = 4, c.num_classes = 2;
+  c.task = geograd::models::Task::Segmentation, c.num_points = 4, c.num_classes = 2;
   SignOfX net;
   // Cloud 0: the face at -0.4 (part 1) takes the label of the point at -0.5 (0):
   // 3 of 4 faces right. Cloud 1: both faces right.

@@ -100,7 +100,7 @@ inline void write_toy_dataset(const std::filesystem::path& root, int train_per_c
 
 class TinyPointNetwork : public models::points::PointNetwork {
  public:
-  explicit TinyPointNetwork(const models::points::PointModelConfig& c) : seg_(c.task == "seg") {
+  explicit TinyPointNetwork(const models::points::PointModelConfig& c) : seg_(c.task == geograd::models::Task::Segmentation) {
     point_ = register_module("point", std::make_shared<nn::Linear>(3, 16));
     head_ = register_module("head", std::make_shared<nn::Linear>(16, c.num_classes));
   }

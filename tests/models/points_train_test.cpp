@@ -77,7 +77,7 @@ TEST(PointTrain, TwoEpochsLearnASeparableToySet) {
   CloudOptions o;
   o.num_points = 64;
   o.seed = req.seed;
-  const std::vector<PointExample> test = load_split(models::list_point_split(req.data_dir, "test", "cls"), "cls", o);
+  const std::vector<PointExample> test = load_split(models::list_point_split(req.data_dir, "test", geograd::models::Task::Classification), geograd::models::Task::Classification, o);
   const double before = evaluate(*untrained, test, c, 8).accuracy;
 
   const train::TrainSummary s = train_points(req, kTiny);

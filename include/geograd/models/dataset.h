@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "geograd/models/task.h"
+
 namespace geograd::models {
 
 struct Sample {
@@ -45,8 +47,8 @@ struct Dataset {
 Dataset list_classification(const std::string& root, const std::string& split);
 // sseg_dir: folder of .seseg files ("" to skip soft labels; see unpack_sseg).
 Dataset list_segmentation(const std::string& root, const std::string& split, const std::string& sseg_dir = "");
-// A point model's split ("train" or "test") for the task ("cls" or "seg").
-Dataset list_point_split(const std::string& root, const std::string& split, const std::string& task);
+// A point model's split ("train" or "test") for the task.
+Dataset list_point_split(const std::string& root, const std::string& split, Task task);
 
 // <root>/sseg if it exists; else unpacks <root>/sseg.tar.xz under
 // <cache_dir>/<root's folder name>/ (if not done before) and returns that sseg folder.

@@ -11,11 +11,13 @@
 #include <cstdint>
 #include <string>
 
+#include "geograd/models/task.h"
+
 namespace geograd::models {
 
 struct SampleRequest {
   std::string data_dir, out_path;
-  std::string task = "cls";
+  Task task = Task::Classification;
   int num_points = 1024;
   uint64_t seed = 0;
 };

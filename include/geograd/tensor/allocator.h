@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "geograd/core/error.h"
+
 namespace geograd {
 
 void* cached_alloc(size_t bytes);
@@ -22,10 +24,15 @@ AllocatorStats allocator_stats();
 void release_cached();  // hand every parked block back to the system
 
 // While one exists, tensor memory may grow by at most `bytes` over what is live
-// when it is made; an allocation past that throws geograd::Error (so does one
-// the system refuses). A loader building a network from an untrusted file's
+// when it is made; an allocation past that throws AllocationLimitExceeded (one
+// the system refuses, a geograd::Error). A loader building a network from an untrusted file's
 // configuration bounds it by the weights the file holds, so no file can make it
 // allocate more than its own size.
+class AllocationLimitExceeded : public Error {
+ public:
+  using Error::Error;
+};
+
 class AllocationLimit {
  public:
   explicit AllocationLimit(int64_t bytes);

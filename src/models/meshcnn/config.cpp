@@ -16,7 +16,7 @@ Preset classification(std::string name, std::string dataset, std::vector<int64_t
   p.name = std::move(name);
   p.dataset = std::move(dataset);
   p.summary = "MeshCNN classifier (mconvnet), reference scripts/" + p.dataset + "/train.sh";
-  p.net.task = TaskKind::Classification;
+  p.net.task = Task::Classification;
   p.net.ninput_edges = 750;
   p.net.ncf = {64, 128, 256, 256};
   p.net.pool_res = std::move(pool_res);
@@ -37,7 +37,7 @@ Preset segmentation(std::string name, std::string dataset, int64_t ninput, std::
   p.name = std::move(name);
   p.dataset = std::move(dataset);
   p.summary = "MeshCNN segmentation U-Net (meshunet), reference settings for " + p.dataset;
-  p.net.task = TaskKind::Segmentation;
+  p.net.task = Task::Segmentation;
   p.net.ninput_edges = ninput;
   p.net.ncf = {32, 64, 128, 256};
   p.net.pool_res = std::move(pool_res);
@@ -74,7 +74,6 @@ const Preset& find_preset(const std::string& name) {
 }
 
 namespace {
-const char* task_name(TaskKind t) { return t == TaskKind::Classification ? "classification" : "segmentation"; }
 const char* norm_name(NormKind n) {
   switch (n) {
     case NormKind::Group: return "group";
@@ -117,7 +116,7 @@ NetConfig net_config_from_json(const std::string& text) {
   try {
     const std::string task = field("task").get<std::string>();
     GEOGRAD_CHECK(task == "classification" || task == "segmentation", "MeshCNN config: unknown task '", task, "'");
-    c.task = task == "classification" ? TaskKind::Classification : TaskKind::Segmentation;
+    c.task = task == "classification" ? Task::Classification : Task::Segmentation;
     c.ninput_edges = field("ninput_edges").get<int64_t>();
     c.ncf = field("ncf").get<std::vector<int64_t>>();
     c.pool_res = field("pool_res").get<std::vector<int64_t>>();
@@ -129,9 +128,9 @@ NetConfig net_config_from_json(const std::string& text) {
     GEOGRAD_CHECK(known, "MeshCNN config: unknown norm '", norm, "'");
     // U-Net checkpoints written before "instance" was recorded carry the
     // classifier's default "group", which they never used.
-    if (c.task == TaskKind::Segmentation && c.norm == NormKind::Group) c.norm = NormKind::Instance;
-    GEOGRAD_CHECK((c.task == TaskKind::Segmentation) == (c.norm == NormKind::Instance), "MeshCNN config: ",
-                  c.task == TaskKind::Segmentation ? "a U-Net's norm is instance" : "a classifier's norm is group, batch or none",
+    if (c.task == Task::Segmentation && c.norm == NormKind::Group) c.norm = NormKind::Instance;
+    GEOGRAD_CHECK((c.task == Task::Segmentation) == (c.norm == NormKind::Instance), "MeshCNN config: ",
+                  c.task == Task::Segmentation ? "a U-Net's norm is instance" : "a classifier's norm is group, batch or none",
                   ", not '", norm, "'");
     c.num_groups = field("num_groups").get<int>();
     c.fc_n = field("fc_n").get<int64_t>();
@@ -143,8 +142,20 @@ NetConfig net_config_from_json(const std::string& text) {
   } catch (const nlohmann::json::exception& e) {
     throw Error(std::string("MeshCNN config has a field of the wrong type: ") + e.what());
   }
-  GEOGRAD_CHECK(c.nclasses >= 2, "MeshCNN config: nclasses must be at least 2, got ", c.nclasses);
-  const size_t levels = c.task == TaskKind::Classification ? c.ncf.size() : c.ncf.size() - 1;
+  // Bounds far beyond any real model; a checkpoint is untrusted input, and these
+  // sizes drive what inference allocates (the weights are bounded by the file).
+  auto bounded = [](const char* what, int64_t v, int64_t lo, int64_t hi) {
+    GEOGRAD_CHECK(v >= lo && v <= hi, "MeshCNN config: ", what, " must lie in [", lo, ", ", hi, "], got ", v);
+  };
+  bounded("nclasses", c.nclasses, 2, 100000);
+  bounded("ninput_edges", c.ninput_edges, 3, int64_t{1} << 24);
+  bounded("the number of levels", static_cast<int64_t>(c.ncf.size()), 1, 16);
+  for (int64_t ch : c.ncf) bounded("a channel width", ch, 1, 16384);
+  for (int64_t r : c.pool_res) bounded("a pooling resolution", r, 1, c.ninput_edges);
+  bounded("resblocks", c.resblocks, 0, 1000);
+  bounded("num_groups", c.num_groups, 1, 16384);
+  bounded("fc_n", c.fc_n, 1, 1 << 20);
+  const size_t levels = c.task == Task::Classification ? c.ncf.size() : c.ncf.size() - 1;
   GEOGRAD_CHECK(!c.ncf.empty() && c.pool_res.size() == levels, "MeshCNN config: ", c.ncf.size(),
                 " channel widths need ", levels, " pooling resolutions, got ", c.pool_res.size());
   return c;

@@ -61,7 +61,7 @@ MeshExample prepare_example(const Sample& s, const Dataset& listing, const NetCo
   features = std::move(prepared.features);
   ex.edge_areas = prepared.mesh.edge_areas;
   ex.warnings = prepared.warnings;
-  if (config.task == TaskKind::Segmentation) {
+  if (config.task == Task::Segmentation) {
     ex.face_edges = face_edge_ids(prepared.mesh);
     ex.edge_labels = io::read_eseg(s.seg_path, listing.label_offset, listing.num_classes());
     GEOGRAD_CHECK(static_cast<int64_t>(ex.edge_labels.size()) == ex.clean.num_edges, s.seg_path, " has ",
@@ -171,7 +171,7 @@ int64_t MeshSplit::variants_built() const {
 
 Dataset list_split(const NetConfig& config, const std::string& root, const std::string& split,
                    const std::string& cache_dir) {
-  if (config.task == TaskKind::Classification) return list_classification(root, split);
+  if (config.task == Task::Classification) return list_classification(root, split);
   namespace fs = std::filesystem;
   const bool soft = fs::is_directory(fs::path(root) / "sseg") || fs::is_regular_file(fs::path(root) / "sseg.tar.xz");
   return list_segmentation(root, split, soft ? unpack_sseg(root, cache_dir) : "");

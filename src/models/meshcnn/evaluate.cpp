@@ -14,7 +14,7 @@ Tensor predict(MeshNetwork& net, const std::vector<const MeshInput*>& inputs, in
   net.eval();
   const NetConfig& c = net.config();
   const int64_t n = static_cast<int64_t>(inputs.size());
-  Shape out_shape = c.task == TaskKind::Classification ? Shape{n, c.nclasses} : Shape{n, c.ninput_edges, c.nclasses};
+  Shape out_shape = c.task == Task::Classification ? Shape{n, c.nclasses} : Shape{n, c.ninput_edges, c.nclasses};
   Tensor out = Tensor::empty(out_shape);
   const int64_t per_mesh = out_shape.numel() / n;
   for (int64_t b0 = 0; b0 < n; b0 += batch_size) {
@@ -59,7 +59,7 @@ EvalResult evaluate(MeshNetwork& net, const MeshSplit& split, int batch_size) {
   r.meshes = split.size();
   r.files.resize(r.meshes);
   for (int64_t i = 0; i < r.meshes; ++i) r.files[i].path = split[i].path;
-  if (c.task == TaskKind::Classification) {
+  if (c.task == Task::Classification) {
     int64_t correct = 0;
     for (int64_t i = 0; i < r.meshes; ++i) {
       FileScore& f = r.files[i];

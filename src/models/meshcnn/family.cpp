@@ -11,15 +11,11 @@ namespace geograd::models::meshcnn {
 
 namespace {
 
-Task task_of(const NetConfig& c) {
-  return c.task == TaskKind::Segmentation ? Task::Segmentation : Task::Classification;
-}
-
 class MeshCnnModel final : public Model {
  public:
   explicit MeshCnnModel(std::string path) : path_(std::move(path)), model_(load_model(path_)) {}
 
-  Task task() const override { return task_of(model_.net->config()); }
+  Task task() const override { return model_.net->config().task; }
   const std::vector<std::string>& class_names() const override { return model_.class_names; }
 
   std::vector<Classification> classify(const std::vector<std::string>& inputs) override {
@@ -48,7 +44,7 @@ class MeshCnnModel final : public Model {
     const MeshSplit split(listing, c, model_.stats);
     const EvalResult r = meshcnn::evaluate(*model_.net, split, request.batch_size);
     Evaluation e;
-    e.task = task_of(c);
+    e.task = c.task;
     e.unit = "meshes";
     e.count = r.meshes;
     if (const std::string repairs = split.repair_summary(); !repairs.empty()) e.warnings.push_back(repairs);
@@ -72,7 +68,7 @@ class MeshCnnModel final : public Model {
 
 std::vector<PresetInfo> preset_infos() {
   std::vector<PresetInfo> out;
-  for (const Preset& p : presets()) out.push_back({p.name, p.summary, task_of(p.net)});
+  for (const Preset& p : presets()) out.push_back({p.name, p.summary, p.net.task});
   return out;
 }
 

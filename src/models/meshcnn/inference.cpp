@@ -24,7 +24,7 @@ std::vector<std::string> warnings_of(const mesh::PreparedMesh& prepared, const N
 
 std::vector<Classification> classify(MeshModel& model, const std::vector<std::string>& paths, int batch_size) {
   const NetConfig& c = model.net->config();
-  GEOGRAD_CHECK(c.task == TaskKind::Classification, "this model segments meshes; use `geograd segment`");
+  GEOGRAD_CHECK(c.task == Task::Classification, "this model segments meshes; use `geograd segment`");
   struct Loaded {
     MeshInput input;
     std::vector<std::string> warnings;
@@ -42,7 +42,7 @@ std::vector<Classification> classify(MeshModel& model, const std::vector<std::st
 
 Segmentation segment(MeshModel& model, const std::string& path) {
   const NetConfig& c = model.net->config();
-  GEOGRAD_CHECK(c.task == TaskKind::Segmentation, "this model classifies meshes; use `geograd classify`");
+  GEOGRAD_CHECK(c.task == Task::Segmentation, "this model classifies meshes; use `geograd classify`");
   const mesh::PreparedMesh prepared = prepare_for(path, c);
   const MeshInput input = make_input(prepared, model.stats);
   const Tensor probs = predict(*model.net, {&input}, 1);

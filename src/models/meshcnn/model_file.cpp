@@ -1,5 +1,7 @@
 #include "geograd/models/meshcnn/model_file.h"
 
+#include <cmath>
+
 #include "geograd/core/error.h"
 #include "geograd/nn/checkpoint.h"
 
@@ -36,10 +38,14 @@ MeshModel load_model(const std::string& path, std::map<std::string, Tensor>* opt
                        mean->second.size() == mesh::kEdgeFeatureChannels &&
                        stdv->second.size() == mesh::kEdgeFeatureChannels,
                    path, ": the normalisation statistics (5 means and 5 stds) are missing");
-  for (int c = 0; c < mesh::kEdgeFeatureChannels; ++c) m.stats.mean[c] = mean->second[c], m.stats.std[c] = stdv->second[c];
+  for (int c = 0; c < mesh::kEdgeFeatureChannels; ++c) {
+    GEOGRAD_CHECK_AS(IoError, std::isfinite(mean->second[c]) && std::isfinite(stdv->second[c]) && stdv->second[c] > 0,
+                     path, ": the normalisation statistics of feature ", c, " are not finite with a positive std");
+    m.stats.mean[c] = mean->second[c], m.stats.std[c] = stdv->second[c];
+  }
   m.stats.ninput_edges = config.ninput_edges;
   m.stats.mode = config.feature_mode;
-  m.net = make_network(config);
+  m.net = nn::build_for_checkpoint(path, [&] { return make_network(config); });
   m.info = nn::load_checkpoint(path, *m.net, optimizer_state);
   m.class_names = info.class_names;
   return m;

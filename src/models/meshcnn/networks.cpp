@@ -90,7 +90,7 @@ Tensor MeshSegmenter::forward(const Tensor& input, const std::vector<mesh::MeshT
 }
 
 std::unique_ptr<MeshNetwork> make_network(const NetConfig& config) {
-  if (config.task == TaskKind::Classification) return std::make_unique<MeshClassifier>(config);
+  if (config.task == Task::Classification) return std::make_unique<MeshClassifier>(config);
   return std::make_unique<MeshSegmenter>(config);
 }
 

@@ -40,7 +40,7 @@ class MeshCnnTask : public train::Task {
 
   std::map<std::string, double> evaluate() override {
     const EvalResult r = meshcnn::evaluate(*model_.net, test_, recipe_.batch_size);
-    if (model_.net->config().task == TaskKind::Classification) return {{"accuracy", r.accuracy}};
+    if (model_.net->config().task == models::Task::Classification) return {{"accuracy", r.accuracy}};
     return {{"accuracy", r.accuracy}, {"edge_accuracy", r.edge_accuracy}, {"face_accuracy", r.face_accuracy}};
   }
 
@@ -54,7 +54,7 @@ class MeshCnnTask : public train::Task {
   Tensor targets(const std::vector<int64_t>& idx) const {
     const NetConfig& c = model_.net->config();
     const int64_t B = static_cast<int64_t>(idx.size());
-    if (c.task == TaskKind::Classification) {
+    if (c.task == models::Task::Classification) {
       Tensor t = Tensor::empty({B}, DType::I32);
       for (int64_t b = 0; b < B; ++b) t.data<int32_t>()[b] = train_[idx[b]].label;
       return t;

@@ -17,6 +17,13 @@ bool is_point_architecture(const std::string& a) {
   return std::find(names.begin(), names.end(), a) != names.end();
 }
 
+const char* task_code(Task task) { return task == Task::Segmentation ? "seg" : "cls"; }
+
+Task parse_task_code(const std::string& code) {
+  GEOGRAD_CHECK(code == "cls" || code == "seg", "point model task must be 'cls' or 'seg', got '", code, "'");
+  return code == "seg" ? Task::Segmentation : Task::Classification;
+}
+
 std::string architecture_family(const std::string& a) {
   GEOGRAD_CHECK(is_point_architecture(a), "unknown point architecture '", a,
                 "' (known: dgcnn, pointnet, pointnet2_ssg, pointnet2_msg)");
@@ -25,7 +32,7 @@ std::string architecture_family(const std::string& a) {
 
 std::string to_json(const PointModelConfig& c) {
   const nlohmann::json j = {{"architecture", c.architecture},
-                            {"task", c.task},
+                            {"task", task_code(c.task)},
                             {"num_classes", c.num_classes},
                             {"num_points", c.num_points},
                             {"input_features", c.input_features},
@@ -58,7 +65,9 @@ PointModelConfig config_from_json(const std::string& text) {
     }
   };
   get("architecture", c.architecture);
-  get("task", c.task);
+  std::string task;
+  get("task", task);
+  c.task = parse_task_code(task);
   get("num_classes", c.num_classes);
   get("num_points", c.num_points);
   get("input_features", c.input_features);
@@ -69,10 +78,19 @@ PointModelConfig config_from_json(const std::string& text) {
   get("feature_transform", c.feature_transform);
   get("regularizer_weight", c.regularizer_weight);
   architecture_family(c.architecture);  // throws for an unknown name
-  GEOGRAD_CHECK(c.task == "cls" || c.task == "seg", "point model config: task must be 'cls' or 'seg', got '", c.task,
-                "'");
-  GEOGRAD_CHECK(c.num_classes >= 2, "point model config: num_classes must be at least 2, got ", c.num_classes);
-  GEOGRAD_CHECK(c.num_points >= 1 && c.k >= 1, "point model config: num_points and k must be positive");
+  // Bounds far beyond any real model; a checkpoint is untrusted input, and these
+  // sizes drive what sampling and inference allocate.
+  auto bounded = [](const char* what, double v, double lo, double hi) {
+    GEOGRAD_CHECK(v >= lo && v <= hi, "point model config: ", what, " must lie in [", lo, ", ", hi, "], got ", v);
+  };
+  bounded("num_classes", c.num_classes, 2, 100000);
+  bounded("num_points", c.num_points, 1, 1 << 20);
+  bounded("k", c.k, 1, std::min(c.num_points, 1024));
+  bounded("input_features", c.input_features, 0, 3);
+  bounded("num_categories", c.num_categories, 0, 100000);
+  bounded("emb_dims", c.emb_dims, 1, 1 << 16);
+  bounded("dropout", c.dropout, 0, 0.99);
+  bounded("regularizer_weight", c.regularizer_weight, 0, 1e6);
   return c;
 }
 

@@ -123,11 +123,11 @@ PointExample load_labelled_mesh(const std::string& mesh_path, const std::string&
   return ex;
 }
 
-std::vector<PointExample> load_split(const Dataset& listing, const std::string& task, const CloudOptions& options) {
+std::vector<PointExample> load_split(const Dataset& listing, Task task, const CloudOptions& options) {
   std::vector<PointExample> out(listing.samples.size());
   parallel_for_each(static_cast<int64_t>(out.size()), [&](int64_t i) {
     const Sample& s = listing.samples[i];
-    out[i] = task == "seg"
+    out[i] = task == Task::Segmentation
                  ? load_labelled_mesh(s.path, s.seg_path, listing.label_offset, listing.num_classes(), options)
                  : load_cloud(s.path, options);
     out[i].label = s.label;
@@ -145,7 +145,7 @@ Batch make_batch(const std::vector<const PointExample*>& examples, const PointMo
   Batch batch;
   batch.input.xyz = Tensor::empty({B, N, 3});
   if (normals) batch.input.features = Tensor::empty({B, N, 3});
-  const bool seg = config.task == "seg";
+  const bool seg = config.task == Task::Segmentation;
   batch.targets = seg ? Tensor::empty({B, N}, DType::I32) : Tensor::empty({B}, DType::I32);
   for (const PointExample* ex : examples) {  // checked here: nothing may throw inside parallel_for
     GEOGRAD_CHECK(static_cast<int64_t>(ex->xyz.size()) == 3 * N, ex->path, ": ", ex->xyz.size() / 3,

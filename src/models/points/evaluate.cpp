@@ -16,7 +16,7 @@ Tensor predict(PointNetwork& net, const std::vector<const PointExample*>& exampl
   NoGradGuard no_grad;
   net.eval();
   const int64_t n = static_cast<int64_t>(examples.size());
-  const Shape shape = c.task == "seg" ? Shape{n, c.num_points, c.num_classes} : Shape{n, c.num_classes};
+  const Shape shape = c.task == Task::Segmentation ? Shape{n, c.num_points, c.num_classes} : Shape{n, c.num_classes};
   Tensor out = Tensor::empty(shape);
   const int64_t per_cloud = shape.numel() / n;
   for (int64_t b0 = 0; b0 < n; b0 += batch_size) {
@@ -127,7 +127,7 @@ PointEvalResult evaluate(PointNetwork& net, const std::vector<PointExample>& exa
   const std::vector<int32_t> predicted = argmax_rows(predict(net, ptrs, c, batch_size));
   std::vector<int32_t> truth;
   for (const PointExample& ex : examples) {
-    if (c.task == "seg")
+    if (c.task == Task::Segmentation)
       truth.insert(truth.end(), ex.point_labels.begin(), ex.point_labels.end());
     else
       truth.push_back(ex.label);
@@ -136,7 +136,7 @@ PointEvalResult evaluate(PointNetwork& net, const std::vector<PointExample>& exa
   r.clouds = static_cast<int64_t>(examples.size());
   r.files.resize(r.clouds);
   for (int64_t i = 0; i < r.clouds; ++i) r.files[i].path = examples[i].path;
-  if (c.task == "seg") {
+  if (c.task == Task::Segmentation) {
     const SegmentationMetrics m = segmentation_metrics(predicted, truth, r.clouds, c.num_classes);
     r.accuracy = m.accuracy, r.miou = m.miou;
     r.has_faces = std::all_of(examples.begin(), examples.end(), [](const PointExample& ex) {

@@ -10,9 +10,7 @@ namespace geograd::models::points {
 
 std::unique_ptr<PointNetwork> make_point_network(const PointModelConfig& c) {
   const std::string family = architecture_family(c.architecture);  // throws for an unknown name
-  GEOGRAD_CHECK(c.task == "cls" || c.task == "seg", "make_point_network: task must be 'cls' or 'seg', got '", c.task,
-                "'");
-  const bool cls = c.task == "cls";
+  const bool cls = c.task == Task::Classification;
   if (family == "dgcnn") {
     if (cls) return std::make_unique<dgcnn::DgcnnClassifier>(c);
     return std::make_unique<dgcnn::DgcnnSegmenter>(c);

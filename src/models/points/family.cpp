@@ -10,13 +10,11 @@ namespace geograd::models::points {
 
 namespace {
 
-Task task_of(const PointModelConfig& c) { return c.task == "seg" ? Task::Segmentation : Task::Classification; }
-
 class PointCloudModel final : public Model {
  public:
   explicit PointCloudModel(std::string path) : path_(std::move(path)), model_(load_point_model(path_)) {}
 
-  Task task() const override { return task_of(model_.config); }
+  Task task() const override { return model_.config.task; }
   const std::vector<std::string>& class_names() const override { return model_.class_names; }
 
   std::vector<Classification> classify(const std::vector<std::string>& inputs) override {
@@ -47,7 +45,7 @@ class PointCloudModel final : public Model {
     const PointEvalResult r =
         points::evaluate(*model_.net, load_split(listing, c.task, cloud_options(model_)), c, request.batch_size);
     Evaluation e;
-    e.task = task_of(c);
+    e.task = c.task;
     e.unit = "clouds";
     e.count = r.clouds;
     if (e.task == Task::Segmentation)
@@ -68,7 +66,7 @@ class PointCloudModel final : public Model {
 
 std::vector<PresetInfo> preset_infos() {
   std::vector<PresetInfo> out;
-  for (const PointPreset& p : point_presets()) out.push_back({p.name, p.summary, task_of(p.config)});
+  for (const PointPreset& p : point_presets()) out.push_back({p.name, p.summary, p.config.task});
   return out;
 }
 

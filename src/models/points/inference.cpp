@@ -24,7 +24,7 @@ CloudOptions cloud_options(const PointModel& model) {
 std::vector<CloudClassification> classify_files(PointModel& model, const std::vector<std::string>& paths,
                                                 int batch_size) {
   const PointModelConfig& c = model.config;
-  GEOGRAD_CHECK(c.task == "cls", "this model segments point clouds; use `geograd segment`");
+  GEOGRAD_CHECK(c.task == Task::Classification, "this model segments point clouds; use `geograd segment`");
   const CloudOptions o = cloud_options(model);
   const std::vector<PointExample> clouds =
       load_all<PointExample>(paths, [&](const std::string& path) { return load_cloud(path, o); });
@@ -37,7 +37,7 @@ std::vector<CloudClassification> classify_files(PointModel& model, const std::ve
 
 CloudSegmentation segment_file(PointModel& model, const std::string& path) {
   const PointModelConfig& c = model.config;
-  GEOGRAD_CHECK(c.task == "seg", "this model classifies point clouds; use `geograd classify`");
+  GEOGRAD_CHECK(c.task == Task::Segmentation, "this model classifies point clouds; use `geograd classify`");
   CloudOptions o = cloud_options(model);
   o.keep_original = true;
   io::PointCloud input = io::read_point_cloud(path);

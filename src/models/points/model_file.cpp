@@ -14,7 +14,7 @@ void save_point_model(const std::string& path, const PointModel& model, const st
   info.class_names = model.class_names;
   info.extra["preset"] = model.preset;
   info.extra["num_points"] = std::to_string(model.config.num_points);
-  info.extra["task"] = model.config.task;
+  info.extra["task"] = task_code(model.config.task);
   for (const auto& [k, v] : extra) info.extra[k] = v;
   nn::save_checkpoint(path, *model.net, info, optimizer_state);
 }
@@ -34,7 +34,7 @@ PointModel load_point_model(const std::string& path, std::map<std::string, Tenso
                    info.architecture, "' and the config's '", m.config.architecture, "' differ");
   GEOGRAD_CHECK_AS(IoError, static_cast<int>(info.class_names.size()) == m.config.num_classes, path, ": ",
                    info.class_names.size(), " class names for ", m.config.num_classes, " classes");
-  m.net = build(m.config);
+  m.net = nn::build_for_checkpoint(path, [&] { return build(m.config); });
   m.info = nn::load_checkpoint(path, *m.net, optimizer_state);
   m.class_names = info.class_names;
   const auto preset = info.extra.find("preset");

@@ -1,6 +1,7 @@
 #include "geograd/models/points/presets.h"
 
 #include "geograd/core/error.h"
+#include "geograd/models/points/config_json.h"
 
 namespace geograd::models::points {
 
@@ -8,11 +9,11 @@ namespace {
 
 // DGCNN calls scheduler.step() at the start of each epoch, so its epoch e trains
 // at lr(e) where ours (torch's current idiom) trains at lr(e - 1): one epoch of shift.
-PointPreset dgcnn(const std::string& task) {
+PointPreset dgcnn(Task task) {
   PointPreset p;
-  p.name = "dgcnn-" + task;
-  p.summary = "DGCNN (EdgeConv, k = 20) " + std::string(task == "cls" ? "classifier" : "part segmenter");
-  p.reference = task == "cls"
+  p.name = std::string("dgcnn-") + task_code(task);
+  p.summary = "DGCNN (EdgeConv, k = 20) " + std::string(task == Task::Classification ? "classifier" : "part segmenter");
+  p.reference = task == Task::Classification
                     ? "WangYueFt/dgcnn pytorch/main.py: SGD lr 0.1 (lr x 100), momentum 0.9, wd 1e-4, cosine to 1e-3 "
                       "over 250 epochs, batch 32, label smoothing 0.2, per-axis scale U[2/3, 3/2] + translate "
                       "U[-0.2, 0.2] + shuffle"
@@ -21,7 +22,7 @@ PointPreset dgcnn(const std::string& task) {
                       "augmentation";
   p.config.architecture = "dgcnn";
   p.config.task = task;
-  p.config.num_points = task == "cls" ? 1024 : 2048;
+  p.config.num_points = task == Task::Classification ? 1024 : 2048;
   p.config.k = 20;
   p.config.emb_dims = 1024;
   p.config.dropout = 0.5;
@@ -32,10 +33,10 @@ PointPreset dgcnn(const std::string& task) {
   r.weight_decay = 1e-4;
   r.schedule = "cosine";
   r.eta_min = 1e-3;
-  r.epochs = task == "cls" ? 250 : 100;
+  r.epochs = task == Task::Classification ? 250 : 100;
   r.batch_size = 32;
   r.augment.shuffle = true;
-  if (task == "cls") {
+  if (task == Task::Classification) {
     r.label_smoothing = 0.2;
     r.augment.scale_lo = 2.0 / 3.0;
     r.augment.scale_hi = 3.0 / 2.0;
@@ -45,11 +46,11 @@ PointPreset dgcnn(const std::string& task) {
   return p;
 }
 
-PointPreset pointnet(const std::string& task) {
+PointPreset pointnet(Task task) {
   PointPreset p;
-  p.name = "pointnet-" + task;
-  p.summary = "PointNet (input and 64x64 feature T-Nets) " + std::string(task == "cls" ? "classifier" : "segmenter");
-  p.reference = task == "cls"
+  p.name = std::string("pointnet-") + task_code(task);
+  p.summary = "PointNet (input and 64x64 feature T-Nets) " + std::string(task == Task::Classification ? "classifier" : "segmenter");
+  p.reference = task == Task::Classification
                     ? "charlesq34/pointnet train.py: Adam 1e-3, batch 32, 250 epochs, lr x 0.7 every 200k samples "
                       "(about 20 ModelNet40 epochs, here every 20 epochs) floored at 1e-5, up-axis rotation + jitter "
                       "N(0, 0.01^2) clipped 0.05; BatchNorm momentum a constant 0.1 as fxia22/pointnet.pytorch "
@@ -58,7 +59,7 @@ PointPreset pointnet(const std::string& task) {
                       "epochs floored at 1e-5, 2048 points; augmentation and BatchNorm momentum as the classifier's";
   p.config.architecture = "pointnet";
   p.config.task = task;
-  p.config.num_points = task == "cls" ? 1024 : 2048;
+  p.config.num_points = task == Task::Classification ? 1024 : 2048;
   p.config.dropout = 0.3;  // keep_prob 0.7
   p.config.feature_transform = true;
   p.config.regularizer_weight = 0.001;
@@ -67,9 +68,9 @@ PointPreset pointnet(const std::string& task) {
   r.lr = 1e-3;
   r.schedule = "step";
   r.step_size = 20;
-  r.gamma = task == "cls" ? 0.7 : 0.5;
+  r.gamma = task == Task::Classification ? 0.7 : 0.5;
   r.lr_floor = 1e-5;
-  r.epochs = task == "cls" ? 250 : 200;
+  r.epochs = task == Task::Classification ? 250 : 200;
   r.batch_size = 32;
   r.augment.rotation = Rotation::Up;
   r.augment.jitter_sigma = 0.01;
@@ -77,12 +78,12 @@ PointPreset pointnet(const std::string& task) {
   return p;
 }
 
-PointPreset pointnet2(const std::string& architecture, const std::string& task) {
+PointPreset pointnet2(const std::string& architecture, Task task) {
   PointPreset p;
   const bool msg = architecture == "pointnet2_msg";
-  p.name = task == "cls" ? std::string("pointnet2-") + (msg ? "msg" : "ssg") + "-cls" : "pointnet2-seg";
-  p.summary = std::string("PointNet++ ") + (msg ? "MSG" : "SSG") + (task == "cls" ? " classifier" : " part segmenter");
-  p.reference = task == "cls"
+  p.name = task == Task::Classification ? std::string("pointnet2-") + (msg ? "msg" : "ssg") + "-cls" : "pointnet2-seg";
+  p.summary = std::string("PointNet++ ") + (msg ? "MSG" : "SSG") + (task == Task::Classification ? " classifier" : " part segmenter");
+  p.reference = task == Task::Classification
                     ? "yanx27/Pointnet_Pointnet2_pytorch train_classification.py: Adam 1e-3, wd 1e-4, StepLR(20, "
                       "0.7), 200 epochs, batch 24; augmentation scale U[0.8, 1.25] + shift U[-0.1, 0.1] (as "
                       "charlesq34/pointnet2) + jitter N(0, 0.01^2) clipped 0.05"
@@ -92,7 +93,7 @@ PointPreset pointnet2(const std::string& architecture, const std::string& task) 
                       "shift U[-0.1, 0.1]";
   p.config.architecture = architecture;
   p.config.task = task;
-  p.config.num_points = task == "cls" ? 1024 : 2048;
+  p.config.num_points = task == Task::Classification ? 1024 : 2048;
   p.config.dropout = msg ? 0.6 : 0.5;  // keep_prob 0.4 (MSG) / 0.5 (SSG)
   PointRecipe& r = p.recipe;
   r.optimizer = "adam";
@@ -100,14 +101,14 @@ PointPreset pointnet2(const std::string& architecture, const std::string& task) 
   r.weight_decay = 1e-4;
   r.schedule = "step";
   r.step_size = 20;
-  r.gamma = task == "cls" ? 0.7 : 0.5;
-  r.lr_floor = task == "cls" ? 0.0 : 1e-5;
-  r.epochs = task == "cls" ? 200 : 251;
-  r.batch_size = task == "cls" ? 24 : 16;
+  r.gamma = task == Task::Classification ? 0.7 : 0.5;
+  r.lr_floor = task == Task::Classification ? 0.0 : 1e-5;
+  r.epochs = task == Task::Classification ? 200 : 251;
+  r.batch_size = task == Task::Classification ? 24 : 16;
   r.augment.scale_lo = 0.8;
   r.augment.scale_hi = 1.25;
   r.augment.translate = 0.1;
-  if (task == "cls") {
+  if (task == Task::Classification) {
     r.augment.jitter_sigma = 0.01;
     r.augment.jitter_clip = 0.05;
   } else {
@@ -121,13 +122,13 @@ PointPreset pointnet2(const std::string& architecture, const std::string& task) 
 
 const std::vector<PointPreset>& point_presets() {
   static const std::vector<PointPreset> all = {
-      dgcnn("cls"),
-      dgcnn("seg"),
-      pointnet("cls"),
-      pointnet("seg"),
-      pointnet2("pointnet2_ssg", "cls"),
-      pointnet2("pointnet2_msg", "cls"),
-      pointnet2("pointnet2_ssg", "seg"),
+      dgcnn(Task::Classification),
+      dgcnn(Task::Segmentation),
+      pointnet(Task::Classification),
+      pointnet(Task::Segmentation),
+      pointnet2("pointnet2_ssg", Task::Classification),
+      pointnet2("pointnet2_msg", Task::Classification),
+      pointnet2("pointnet2_ssg", Task::Segmentation),
   };
   return all;
 }

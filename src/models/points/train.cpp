@@ -126,7 +126,7 @@ class PointTask : public train::Task {
   std::map<std::string, double> evaluate() override {
     if (test_.empty()) return {};
     const PointEvalResult r = points::evaluate(*model_.net, test_, model_.config, recipe_.batch_size);
-    if (model_.config.task == "seg") {
+    if (model_.config.task == models::Task::Segmentation) {
       std::map<std::string, double> m{{"accuracy", r.accuracy}, {"miou", r.miou}};
       if (r.has_faces) m["face_accuracy"] = r.face_accuracy;
       return m;

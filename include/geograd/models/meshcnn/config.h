@@ -9,16 +9,16 @@
 #include "geograd/mesh/edge_features.h"
 #include "geograd/mesh/mesh_pool.h"
 #include "geograd/mesh/meshcnn_prepare.h"
+#include "geograd/models/task.h"
 
 namespace geograd::models::meshcnn {
 
-enum class TaskKind { Classification, Segmentation };
 // The norm after each block: the classifier's is a choice (group, batch or
 // none); the U-Net's is always instance norm, as the reference hard-codes it.
 enum class NormKind { Group, Batch, None, Instance };
 
 struct NetConfig {
-  TaskKind task = TaskKind::Classification;
+  Task task = Task::Classification;
   int64_t ninput_edges = 750;
   std::vector<int64_t> ncf;       // channels per level
   std::vector<int64_t> pool_res;  // edge count after each pool

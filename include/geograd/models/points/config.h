@@ -5,11 +5,13 @@
 // live in models/points/presets.h.
 #include <string>
 
+#include "geograd/models/task.h"
+
 namespace geograd::models::points {
 
 struct PointModelConfig {
   std::string architecture;   // "dgcnn", "pointnet", "pointnet2_ssg", "pointnet2_msg"
-  std::string task = "cls";   // "cls" (one label per cloud) or "seg" (one label per point)
+  Task task = Task::Classification;  // checkpoints say "cls" or "seg" (config_json.h)
   int num_classes = 0;        // classes (cls) or part labels (seg)
   int num_points = 1024;      // points per cloud the network is trained on
   int input_features = 0;     // extra per-point channels beside xyz (3 with normals)

@@ -18,4 +18,9 @@ std::string architecture_family(const std::string& architecture);
 const std::vector<std::string>& point_architectures();
 bool is_point_architecture(const std::string& architecture);
 
+// The task as point-model checkpoints write it: "cls" or "seg" (parse_task_code
+// throws geograd::Error for anything else).
+const char* task_code(Task task);
+Task parse_task_code(const std::string& code);
+
 }  // namespace geograd::models::points

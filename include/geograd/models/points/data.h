@@ -91,7 +91,7 @@ std::vector<T> face_centroids(const std::vector<T>& vertices, const std::vector<
 }
 
 // Every sample of a listing, loaded once (in parallel; the first failing file's error is thrown).
-std::vector<PointExample> load_split(const Dataset& listing, const std::string& task, const CloudOptions& options);
+std::vector<PointExample> load_split(const Dataset& listing, Task task, const CloudOptions& options);
 
 // A batch: xyz (B, N, 3) and, with input_features = 3, the normals as features;
 // augmented copies when `augment` is given (rng drawn per example from
