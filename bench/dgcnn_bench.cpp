@@ -26,7 +26,7 @@
 #include "geograd/autograd/grad_mode.h"
 #include "geograd/core/random.h"
 #include "geograd/models/dgcnn/networks.h"
-#include "geograd/models/points/train.h"
+#include "geograd/models/pointcloud/train.h"
 #include "geograd/ops/ops.h"
 #include "geograd/optim/sgd.h"
 #include "geograd/points/edge_conv.h"
@@ -36,7 +36,7 @@
 namespace {
 
 using namespace geograd;
-namespace mp = geograd::models::points;
+namespace mp = geograd::models::pointcloud;
 
 constexpr int64_t B = 16, N = 1024, K = 20, C = 128, Cout = 256;
 

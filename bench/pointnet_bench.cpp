@@ -22,17 +22,17 @@
 
 using namespace geograd;
 using namespace geograd::models::pointnet;
-namespace points = geograd::models::points;
+namespace pointcloud = geograd::models::pointcloud;
 
 namespace {
 
 constexpr int kClasses = 40, kPoints = 1024;
 
-points::PointBatch sphere_batch(int64_t B) {
+pointcloud::PointBatch sphere_batch(int64_t B) {
   manual_seed(2);
   Tensor p = Tensor::normal(Shape{B, kPoints, 3}, 0, 1);
   p = p / norm(p, {2}, true) + Tensor::normal(Shape{B, kPoints, 3}, 0, 0.05);
-  points::PointBatch b;
+  pointcloud::PointBatch b;
   b.xyz = p.detach();
   return b;
 }
@@ -43,8 +43,8 @@ Tensor labels(int64_t B) {
   return Tensor::from_vector(y, Shape{B});
 }
 
-std::unique_ptr<points::PointNetwork> pointnet(int variant) {
-  points::PointModelConfig c;
+std::unique_ptr<pointcloud::PointNetwork> pointnet(int variant) {
+  pointcloud::PointModelConfig c;
   c.architecture = "pointnet";
   c.num_classes = kClasses;
   c.feature_transform = variant == 2;
@@ -53,15 +53,15 @@ std::unique_ptr<points::PointNetwork> pointnet(int variant) {
   return std::make_unique<PointNetClassifier>(c, o);
 }
 
-std::unique_ptr<points::PointNetwork> pointnet2_ssg() {
-  points::PointModelConfig c;
+std::unique_ptr<pointcloud::PointNetwork> pointnet2_ssg() {
+  pointcloud::PointModelConfig c;
   c.architecture = "pointnet2_ssg";
   c.num_classes = kClasses;
   return std::make_unique<PointNet2Classifier>(c);
 }
 
-void train_steps(benchmark::State& state, points::PointNetwork& net, int64_t B) {
-  const points::PointBatch batch = sphere_batch(B);
+void train_steps(benchmark::State& state, pointcloud::PointNetwork& net, int64_t B) {
+  const pointcloud::PointBatch batch = sphere_batch(B);
   const Tensor y = labels(B);
   net.train();
   optim::Adam opt(net.parameters(), {});
@@ -80,8 +80,8 @@ void train_steps(benchmark::State& state, points::PointNetwork& net, int64_t B) 
   state.counters["clouds/s"] = benchmark::Counter(static_cast<double>(B), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void inference(benchmark::State& state, points::PointNetwork& net, int64_t B) {
-  const points::PointBatch batch = sphere_batch(B);
+void inference(benchmark::State& state, pointcloud::PointNetwork& net, int64_t B) {
+  const pointcloud::PointBatch batch = sphere_batch(B);
   net.eval();
   NoGradGuard guard;
   benchmark::DoNotOptimize(net.forward(batch));

@@ -1,5 +1,5 @@
 """A small synthetic point-cloud dataset in the layout `geograd sample` writes
-(models/points/sample_export.h), for checking train_points_ref.py quickly.
+(models/pointcloud/sample_export.h), for checking train_points_ref.py quickly.
 
 usage: python make_toy_points.py OUT.safetensors [--per-class 12] [--points 256] [--seed 0]
 

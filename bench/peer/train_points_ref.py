@@ -44,7 +44,7 @@ dropped (BatchNorm cannot take a batch of one); test batches run in eval mode, i
 Mean-class accuracy is the mean over the classes present in the test split of the per-class
 recall (DGCNN's balanced_accuracy_score).
 
-Dataset file (models/points/sample_export.h): points (S, N, 3) float32, labels (S,) (task cls)
+Dataset file (models/pointcloud/sample_export.h): points (S, N, 3) float32, labels (S,) (task cls)
 or (S, N) (task seg) int32 or int64, split (S,) int32 (0 train, 1 test), metadata task and
 classes (JSON list of class or part names; also read as class_names).
 

@@ -1,4 +1,4 @@
-// Dataset listings (layouts in geograd/models/dataset.h and models/points/data.h).
+// Dataset listings (layouts in geograd/models/dataset.h and models/pointcloud/data.h).
 #include "geograd/models/dataset.h"
 
 #include <unistd.h>

@@ -5,13 +5,13 @@
 
 #include "geograd/core/error.h"
 #include "geograd/io/safetensors.h"
-#include "geograd/models/points/config_json.h"
-#include "geograd/models/points/data.h"
+#include "geograd/models/pointcloud/config_json.h"
+#include "geograd/models/pointcloud/data.h"
 
 namespace geograd::models {
 
-using points::CloudOptions;
-using points::PointExample;
+using pointcloud::CloudOptions;
+using pointcloud::PointExample;
 
 SampleSummary write_sampled_dataset(const SampleRequest& req) {
   CloudOptions o;
@@ -20,8 +20,8 @@ SampleSummary write_sampled_dataset(const SampleRequest& req) {
   const Dataset train_list = list_point_split(req.data_dir, "train", req.task);
   const Dataset test_list = list_point_split(req.data_dir, "test", req.task);
   GEOGRAD_CHECK(!train_list.samples.empty() || !test_list.samples.empty(), req.data_dir, ": no files found");
-  std::vector<PointExample> all = points::load_split(train_list, req.task, o);
-  const std::vector<PointExample> test = points::load_split(test_list, req.task, o);
+  std::vector<PointExample> all = pointcloud::load_split(train_list, req.task, o);
+  const std::vector<PointExample> test = pointcloud::load_split(test_list, req.task, o);
   all.insert(all.end(), test.begin(), test.end());
   const int64_t S = static_cast<int64_t>(all.size()), N = req.num_points;
   const bool seg = req.task == Task::Segmentation;
@@ -44,13 +44,13 @@ SampleSummary write_sampled_dataset(const SampleRequest& req) {
   }
   file.tensors = {{"points", points}, {"labels", labels}, {"split", split}};
   if (normals) file.tensors["normals"] = nrm;
-  file.metadata = {{"task", points::task_code(req.task)},
+  file.metadata = {{"task", pointcloud::task_code(req.task)},
                    {"num_points", std::to_string(N)},
                    {"seed", std::to_string(req.seed)},
                    {"classes", nlohmann::json(train_list.classes).dump()},
                    {"names", names.dump()},
                    {"root", req.data_dir},
-                   {"protocol", "geograd models/points/data.h: meshes sampled area-weighted with seed "
+                   {"protocol", "geograd models/pointcloud/data.h: meshes sampled area-weighted with seed "
                                 "file_seed(seed, name), point files' first num_points rows; centred at the "
                                 "centroid and scaled into the unit sphere; seg labels: majority of a face's edge "
                                 "labels, carried to the points drawn on it"}};

@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "geograd/models/dgcnn/networks.h"
-#include "geograd/models/points/config_json.h"
-#include "geograd/models/points/train.h"
+#include "geograd/models/pointcloud/config_json.h"
+#include "geograd/models/pointcloud/train.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/loss.h"
 #include "geograd/ops/reduce.h"
@@ -20,7 +20,7 @@
 
 using namespace geograd;
 using namespace geograd::models;
-namespace mp = geograd::models::points;
+namespace mp = geograd::models::pointcloud;
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "geograd/models/pointnet/pointnet.h"
-#include "geograd/models/points/config_json.h"
+#include "geograd/models/pointcloud/config_json.h"
 #include "geograd/models/pointnet/pointnet2.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/reduce.h"
@@ -16,7 +16,7 @@
 
 using namespace geograd;
 using namespace geograd::models::pointnet;
-namespace mp = geograd::models::points;
+namespace mp = geograd::models::pointcloud;
 
 namespace {
 

@@ -9,8 +9,8 @@
 
 #include "geograd/io/mesh_io.h"
 #include "geograd/io/safetensors.h"
-#include "geograd/models/points/data.h"
-#include "geograd/models/points/model_file.h"
+#include "geograd/models/pointcloud/data.h"
+#include "geograd/models/pointcloud/model_file.h"
 #include "io/cli_fixture.h"
 #include "models/points_test_data.h"
 
@@ -148,9 +148,9 @@ TEST_F(CliPoints, TrainThenSegmentAndEvalASegmenter) {
   EXPECT_EQ(qj["face_labels"].size(), 12u);
 
   // A point-cloud input: all of its 200 points are labelled, though the model takes 64.
-  models::points::CloudOptions o;
+  models::pointcloud::CloudOptions o;
   o.num_points = 200;
-  geograd::testing::write_xyz(dir.file("cloud.xyz"), models::points::load_cloud(kHuman + "/test/shrec__10.obj", o).xyz);
+  geograd::testing::write_xyz(dir.file("cloud.xyz"), models::pointcloud::load_cloud(kHuman + "/test/shrec__10.obj", o).xyz);
   const Outcome sc = geograd("segment --model '" + model + "' '" + dir.file("cloud.xyz") + "' --out '" +
                              dir.file("cloud.ply") + "'");
   ASSERT_EQ(sc.exit_code, 0) << sc.err;
@@ -189,14 +189,14 @@ TEST_F(CliPoints, NormalsBecomeThreeMoreInputChannels) {
   const Outcome t = geograd("-q train --preset pointnet2-seg --data '" + kHuman + "' --out '" + model +
                             "' --epochs 1 --batch 4 --points 128 --normals");
   ASSERT_EQ(t.exit_code, 0) << t.err;
-  EXPECT_EQ(models::points::load_point_model(model).config.input_features, 3);
+  EXPECT_EQ(models::pointcloud::load_point_model(model).config.input_features, 3);
   // A mesh gives each sampled point its face's normal; a cloud must bring its own.
   const Outcome mesh = geograd("segment --model '" + model + "' '" + kHuman + "/test/shrec__1.obj' --out '" +
                                dir.file("m.ply") + "'");
   EXPECT_EQ(mesh.exit_code, 0) << mesh.err;
-  models::points::CloudOptions o;
+  models::pointcloud::CloudOptions o;
   o.num_points = 128;
-  const models::points::PointExample cloud = models::points::load_cloud(kHuman + "/test/shrec__10.obj", o);
+  const models::pointcloud::PointExample cloud = models::pointcloud::load_cloud(kHuman + "/test/shrec__10.obj", o);
   geograd::testing::write_xyz(dir.file("bare.xyz"), cloud.xyz);
   const Outcome bare = geograd("segment --model '" + model + "' '" + dir.file("bare.xyz") + "' --out '" +
                                dir.file("b.ply") + "'");
@@ -237,11 +237,11 @@ TEST_F(CliPoints, SampleWritesTheTrainingPointsForPeers) {
   EXPECT_EQ(nlohmann::json::parse(f.metadata.at("names")).size(), 120u);
   EXPECT_EQ(nlohmann::json::parse(f.metadata.at("classes")).size(), 6u);
   // Exactly the points training sees.
-  models::points::CloudOptions o;
+  models::pointcloud::CloudOptions o;
   o.num_points = 128;
   o.seed = 3;
   const auto first = models::list_point_split(kShrec, "train", geograd::models::Task::Classification).samples.front();
-  const std::vector<float> expected = models::points::load_cloud(first.path, o).xyz;
+  const std::vector<float> expected = models::pointcloud::load_cloud(first.path, o).xyz;
   const float* p = f.tensors.at("points").data<float>();
   EXPECT_TRUE(std::equal(expected.begin(), expected.end(), p));
   // Deterministic.

@@ -9,7 +9,7 @@
 #include <set>
 
 #include "geograd/core/random.h"
-#include "geograd/models/points/config_json.h"
+#include "geograd/models/pointcloud/config_json.h"
 #include "geograd/models/dgcnn/networks.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/index.h"
@@ -25,7 +25,7 @@
 
 using namespace geograd;
 using namespace geograd::models;
-namespace mp = geograd::models::points;
+namespace mp = geograd::models::pointcloud;
 using dgcnn::DgcnnClassifier;
 using dgcnn::DgcnnSegmenter;
 

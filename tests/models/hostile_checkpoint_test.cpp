@@ -8,8 +8,8 @@
 #include "geograd/core/error.h"
 #include "geograd/io/safetensors.h"
 #include "geograd/models/family.h"
-#include "geograd/models/points/config_json.h"
-#include "geograd/models/points/presets.h"
+#include "geograd/models/pointcloud/config_json.h"
+#include "geograd/models/pointcloud/presets.h"
 #include "io/io_test_util.h"
 
 using namespace geograd;
@@ -72,16 +72,16 @@ TEST(HostileCheckpoint, WeightsOrStatisticsThatAreNotNumbersAreRefused) {
 }
 
 TEST(HostileCheckpoint, PointModelSizesPastSaneBoundsAreRefused) {
-  models::points::PointModelConfig c = models::points::find_point_preset("dgcnn-cls").config;
+  models::pointcloud::PointModelConfig c = models::pointcloud::find_point_preset("dgcnn-cls").config;
   c.num_classes = 40;
-  nlohmann::json j = nlohmann::json::parse(models::points::to_json(c));
-  EXPECT_NO_THROW(models::points::config_from_json(j.dump()));
+  nlohmann::json j = nlohmann::json::parse(models::pointcloud::to_json(c));
+  EXPECT_NO_THROW(models::pointcloud::config_from_json(j.dump()));
   for (const auto& [key, value] : std::vector<std::pair<std::string, nlohmann::json>>{
            {"num_points", 100000000}, {"k", 5000}, {"emb_dims", 1 << 30}, {"num_classes", 1}, {"dropout", 1.5}}) {
     nlohmann::json bad = j;
     bad[key] = value;
     try {
-      models::points::config_from_json(bad.dump());
+      models::pointcloud::config_from_json(bad.dump());
       ADD_FAILURE() << key << " = " << value << " was accepted";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(key + " must lie in"), std::string::npos) << e.what();

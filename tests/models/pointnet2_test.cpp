@@ -17,8 +17,8 @@
 
 using namespace geograd;
 using namespace geograd::models::pointnet;
-using geograd::models::points::PointBatch;
-using geograd::models::points::PointModelConfig;
+using geograd::models::pointcloud::PointBatch;
+using geograd::models::pointcloud::PointModelConfig;
 
 using geograd::testing::fit_fixed_batch;
 using geograd::testing::random_batch;

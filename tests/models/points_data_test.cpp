@@ -8,14 +8,14 @@
 #include <fstream>
 #include <set>
 
-#include "geograd/models/points/augment.h"
-#include "geograd/models/points/data.h"
-#include "geograd/models/points/evaluate.h"
+#include "geograd/models/pointcloud/augment.h"
+#include "geograd/models/pointcloud/data.h"
+#include "geograd/models/pointcloud/evaluate.h"
 #include "io/io_test_util.h"
 #include "models/points_test_data.h"
 
 using namespace geograd;
-using namespace geograd::models::points;
+using namespace geograd::models::pointcloud;
 using geograd::testing::expect_io_error;
 using geograd::testing::ScratchDir;
 

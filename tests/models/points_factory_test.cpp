@@ -5,17 +5,17 @@
 #include "geograd/autograd/grad_mode.h"
 #include "geograd/core/random.h"
 #include "geograd/models/dgcnn/networks.h"
-#include "geograd/models/points/data.h"
-#include "geograd/models/points/config_json.h"
-#include "geograd/models/points/factory.h"
-#include "geograd/models/points/presets.h"
+#include "geograd/models/pointcloud/data.h"
+#include "geograd/models/pointcloud/config_json.h"
+#include "geograd/models/pointcloud/factory.h"
+#include "geograd/models/pointcloud/presets.h"
 #include "geograd/models/pointnet/pointnet.h"
 #include "geograd/models/pointnet/pointnet2.h"
 #include "models/points_test_data.h"
 
 using namespace geograd;
 using namespace geograd::models;
-using namespace geograd::models::points;
+using namespace geograd::models::pointcloud;
 
 namespace {
 PointModelConfig preset_config(const std::string& name, int classes) {

@@ -4,14 +4,14 @@
 
 #include <cmath>
 
-#include "geograd/models/points/config_json.h"
-#include "geograd/models/points/evaluate.h"
-#include "geograd/models/points/presets.h"
-#include "geograd/models/points/train.h"
+#include "geograd/models/pointcloud/config_json.h"
+#include "geograd/models/pointcloud/evaluate.h"
+#include "geograd/models/pointcloud/presets.h"
+#include "geograd/models/pointcloud/train.h"
 #include "geograd/ops/ops.h"
 
 using namespace geograd;
-using namespace geograd::models::points;
+using namespace geograd::models::pointcloud;
 
 TEST(PointPresets, AllSevenExistWithTheReferenceRecipes) {
   std::vector<std::string> names;

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "geograd/core/random.h"
-#include "geograd/models/points/config.h"
-#include "geograd/models/points/network.h"
+#include "geograd/models/pointcloud/config.h"
+#include "geograd/models/pointcloud/network.h"
 #include "geograd/nn/linear.h"
 #include "geograd/ops/ops.h"
 #include "geograd/optim/adam.h"
@@ -22,17 +22,17 @@
 namespace geograd::testing {
 
 // A batch of B clouds of N points uniform in [-1, 1]^3, drawn after manual_seed(seed).
-inline models::points::PointBatch random_batch(int64_t B, int64_t N, uint64_t seed) {
+inline models::pointcloud::PointBatch random_batch(int64_t B, int64_t N, uint64_t seed) {
   manual_seed(seed);
-  models::points::PointBatch b;
+  models::pointcloud::PointBatch b;
   b.xyz = Tensor::uniform(Shape{B, N, 3}, -1, 1);
   return b;
 }
 
 // The loss (cross-entropy + the network's auxiliary loss) at the first and the
 // last of `steps` Adam steps on one fixed batch: an overfit check.
-inline std::pair<double, double> fit_fixed_batch(models::points::PointNetwork& net,
-                                                 const models::points::PointBatch& batch, const Tensor& target,
+inline std::pair<double, double> fit_fixed_batch(models::pointcloud::PointNetwork& net,
+                                                 const models::pointcloud::PointBatch& batch, const Tensor& target,
                                                  int steps = 15) {
   optim::Adam opt(net.parameters(), {});
   double first = 0, last = 0;
@@ -98,13 +98,13 @@ inline void write_toy_dataset(const std::filesystem::path& root, int train_per_c
     }
 }
 
-class TinyPointNetwork : public models::points::PointNetwork {
+class TinyPointNetwork : public models::pointcloud::PointNetwork {
  public:
-  explicit TinyPointNetwork(const models::points::PointModelConfig& c) : seg_(c.task == geograd::models::Task::Segmentation) {
+  explicit TinyPointNetwork(const models::pointcloud::PointModelConfig& c) : seg_(c.task == geograd::models::Task::Segmentation) {
     point_ = register_module("point", std::make_shared<nn::Linear>(3, 16));
     head_ = register_module("head", std::make_shared<nn::Linear>(16, c.num_classes));
   }
-  Tensor forward(const models::points::PointBatch& batch) override {
+  Tensor forward(const models::pointcloud::PointBatch& batch) override {
     const Tensor h = relu(point_->forward(batch.xyz));       // (B, N, 16)
     const Tensor g = max(h, {1}, true);                        // (B, 1, 16)
     return seg_ ? head_->forward(h + g) : head_->forward(reshape(g, {g.size(0), g.size(2)}));

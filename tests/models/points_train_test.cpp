@@ -11,18 +11,18 @@
 #include "geograd/io/checkpoint.h"
 #include "geograd/io/mesh_io.h"
 #include "geograd/models/pointnet/set_abstraction.h"
-#include "geograd/models/points/config_json.h"
-#include "geograd/models/points/data.h"
-#include "geograd/models/points/evaluate.h"
-#include "geograd/models/points/inference.h"
-#include "geograd/models/points/model_file.h"
-#include "geograd/models/points/train.h"
+#include "geograd/models/pointcloud/config_json.h"
+#include "geograd/models/pointcloud/data.h"
+#include "geograd/models/pointcloud/evaluate.h"
+#include "geograd/models/pointcloud/inference.h"
+#include "geograd/models/pointcloud/model_file.h"
+#include "geograd/models/pointcloud/train.h"
 #include "geograd/nn/norm.h"
 #include "io/io_test_util.h"
 #include "models/points_test_data.h"
 
 using namespace geograd;
-using namespace geograd::models::points;
+using namespace geograd::models::pointcloud;
 using geograd::testing::ScratchDir;
 
 namespace {

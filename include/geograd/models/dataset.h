@@ -12,7 +12,7 @@
 //       of the train AND test meshes (the reference uses the current split only,
 //       which can give the splits different offsets; it also writes classes.txt
 //       into the dataset, which we never do).
-//   Point models: the layouts of models/points/data.h (ModelNet's split lists,
+//   Point models: the layouts of models/pointcloud/data.h (ModelNet's split lists,
 //       or class folders with or without split folders, or MeshCNN segmentation).
 // Mesh files are .obj, .off, .ply or .stl. In the shared data the sseg folders
 // are packed as <root>/sseg.tar.xz: unpack_sseg extracts one with `tar xJf`

@@ -26,7 +26,7 @@ Tensor norm_lrelu(const Tensor& x, const Tensor& weight, const Tensor& bias, nn:
   const bool track = bn.options.track_running_stats;
   LinearNormOptions o;
   o.training = bn.is_training() || !track;  // as BatchNorm: batch statistics without running ones
-  o.momentum = geograd::points::count_batch(bn);
+  o.momentum = points::count_batch(bn);
   o.eps = bn.options.eps;
   o.activation = FusedActivation::LeakyRelu;
   o.negative_slope = kSlope;
@@ -53,7 +53,7 @@ ConvBn DgcnnNetwork::conv_bn(const std::string& conv_name, const std::string& bn
 }
 
 Tensor edge_conv(const Tensor& x, const Tensor& idx, const ConvBn& layer) {
-  return geograd::points::edge_conv(x, idx, layer.weight(), *layer.bn, kSlope);
+  return points::edge_conv(x, idx, layer.weight(), *layer.bn, kSlope);
 }
 
 Tensor edge_conv2(const Tensor& x, const Tensor& idx, const ConvBn& first, const ConvBn& second) {
@@ -65,7 +65,7 @@ Tensor edge_conv2(const Tensor& x, const Tensor& idx, const ConvBn& first, const
                       " must be (C', 2C = ", 2 * C, ") for x ", x.shape().str());
   const Tensor w1 = slice(w, 1, 0, C), w2 = slice(w, 1, C, 2 * C);
   // W [x_j - x_i; x_i] = W1 x_j + (W2 - W1) x_i = P[j] + Q[i]
-  const Tensor y = geograd::points::gather_neighbours(linear(x, w1), idx) + unsqueeze(linear(x, w2 - w1), 2);
+  const Tensor y = points::gather_neighbours(linear(x, w1), idx) + unsqueeze(linear(x, w2 - w1), 2);
   // The second layer's max over the k neighbours inside its fused op: its
   // activated (B, N, k, C2) output and that output's gradient are never formed.
   return norm_lrelu(bn_lrelu(y, *first.bn), second.weight(), Tensor(), *second.bn, "edge_conv2",

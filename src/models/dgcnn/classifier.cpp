@@ -50,7 +50,7 @@ Tensor DgcnnClassifier::forward(const PointBatch& batch) {
   for (size_t l = 0; l < edge_.size(); ++l) {
     // The graph of the current features; the first from xyz alone (= the input
     // without extra features, as the reference).
-    const Tensor idx = geograd::points::knn(l == 0 ? batch.xyz : x, config_.k);
+    const Tensor idx = points::knn(l == 0 ? batch.xyz : x, config_.k);
     x = edge_conv(x, idx, edge_[l]);
     per_layer.push_back(x);
   }

@@ -24,9 +24,9 @@ Tensor DgcnnSegmenter::forward(const PointBatch& batch) {
   const Tensor x0 = point_input(batch, config_, "DgcnnSegmenter");
   const int64_t B = x0.size(0);
   const int k = config_.k;
-  const Tensor x1 = edge_conv2(x0, geograd::points::knn(batch.xyz, k), conv_[0], conv_[1]);
-  const Tensor x2 = edge_conv2(x1, geograd::points::knn(x1, k), conv_[2], conv_[3]);
-  const Tensor x3 = edge_conv(x2, geograd::points::knn(x2, k), conv_[4]);
+  const Tensor x1 = edge_conv2(x0, points::knn(batch.xyz, k), conv_[0], conv_[1]);
+  const Tensor x2 = edge_conv2(x1, points::knn(x1, k), conv_[2], conv_[3]);
+  const Tensor x3 = edge_conv(x2, points::knn(x2, k), conv_[4]);
   const Tensor local = concat({x1, x2, x3}, 2);  // (B, N, 3 * edge width)
   Tensor global = max(conv_[5](local), {1});    // (B, emb_dims)
   if (config_.num_categories > 0) {

@@ -126,7 +126,7 @@ Tensor gather_points(const Tensor& x, const Tensor& idx, const char* who) {
   return reshape(index_select(reshape(x, {B * N, C}), 0, flat), shape);
 }
 
-void check_batch(const points::PointBatch& batch, const points::PointModelConfig& config, const char* who) {
+void check_batch(const pointcloud::PointBatch& batch, const pointcloud::PointModelConfig& config, const char* who) {
   const Tensor& xyz = batch.xyz;
   GEOGRAD_CHECK_SHAPE(xyz.defined() && xyz.dim() == 3 && xyz.size(2) == 3 && xyz.size(1) > 1, who,
                       ": xyz must be (B, N, 3) with N > 1, got ", xyz.defined() ? xyz.shape().str() : "undefined");
@@ -146,7 +146,7 @@ void check_batch(const points::PointBatch& batch, const points::PointModelConfig
   }
 }
 
-Tensor append_features(const Tensor& x, const points::PointBatch& batch) {
+Tensor append_features(const Tensor& x, const pointcloud::PointBatch& batch) {
   return batch.features.defined() ? concat({x, batch.features}, -1) : x;
 }
 

@@ -24,7 +24,7 @@ Tensor FeaturePropagation::forward(const Tensor& fine_xyz, const Tensor& fine_fe
   const Tensor carried =
       coarse_xyz.size(1) == 1
           ? coarse_features + Tensor::zeros(Shape{1, N, 1}, coarse_features.dtype())  // one point: copy it
-          : geograd::points::three_interpolate(fine_xyz, coarse_xyz, coarse_features);
+          : points::three_interpolate(fine_xyz, coarse_xyz, coarse_features);
   const Tensor x = fine_features.defined() ? concat({fine_features, carried}, -1) : carried;
   GEOGRAD_CHECK_SHAPE(x.size(-1) == in_channels, "FeaturePropagation: expected ", in_channels,
                       " channels (skip + coarse), got ", x.size(-1));

@@ -11,7 +11,7 @@ namespace geograd::models::pointnet {
 
 namespace {
 
-void check_config(const points::PointModelConfig& c, const char* who) {
+void check_config(const pointcloud::PointModelConfig& c, const char* who) {
   GEOGRAD_CHECK(c.num_classes > 0, who, ": num_classes must be positive, got ", c.num_classes);
   GEOGRAD_CHECK(c.input_features >= 0 && c.num_categories >= 0, who,
                 ": input_features and num_categories must not be negative");
@@ -24,11 +24,11 @@ void check_widths(std::initializer_list<const std::vector<int64_t>*> used, const
     GEOGRAD_CHECK(!v->empty(), who, ": every set abstraction, feature propagation and the head need a width");
 }
 
-PointSet level0(const points::PointBatch& batch) { return {batch.xyz, batch.features}; }
+PointSet level0(const pointcloud::PointBatch& batch) { return {batch.xyz, batch.features}; }
 
 }  // namespace
 
-PointNet2Classifier::PointNet2Classifier(const points::PointModelConfig& config, const PointNet2Widths& w)
+PointNet2Classifier::PointNet2Classifier(const pointcloud::PointModelConfig& config, const PointNet2Widths& w)
     : config_(config) {
   check_config(config, "PointNet2Classifier");
   if (config.architecture == "pointnet2_ssg") check_widths({&w.sa1, &w.sa2}, "PointNet2Classifier");
@@ -61,13 +61,13 @@ PointNet2Classifier::PointNet2Classifier(const points::PointModelConfig& config,
   head_ = register_module("head", fc_head(head, config.dropout));
 }
 
-Tensor PointNet2Classifier::forward(const points::PointBatch& batch) {
+Tensor PointNet2Classifier::forward(const pointcloud::PointBatch& batch) {
   check_batch(batch, config_, "PointNet2Classifier");
   const PointSet l3 = sa3_->forward(sa2_->forward(sa1_->forward(level0(batch))));
   return run_mlp(*head_, squeeze(l3.features, 1));  // (B, 1, C) -> (B, C)
 }
 
-PointNet2Segmenter::PointNet2Segmenter(const points::PointModelConfig& config, const PointNet2Widths& w)
+PointNet2Segmenter::PointNet2Segmenter(const pointcloud::PointModelConfig& config, const PointNet2Widths& w)
     : config_(config) {
   check_config(config, "PointNet2Segmenter");
   check_widths({&w.sa1, &w.sa2, &w.sa3, &w.fp3, &w.fp2, &w.fp1, &w.seg_head}, "PointNet2Segmenter");
@@ -85,7 +85,7 @@ PointNet2Segmenter::PointNet2Segmenter(const points::PointModelConfig& config, c
   out_ = register_module("out", std::make_shared<nn::Linear>(w.seg_head.back(), config.num_classes));
 }
 
-Tensor PointNet2Segmenter::forward(const points::PointBatch& batch) {
+Tensor PointNet2Segmenter::forward(const pointcloud::PointBatch& batch) {
   check_batch(batch, config_, "PointNet2Segmenter");
   const PointSet l0 = level0(batch), l1 = sa1_->forward(l0), l2 = sa2_->forward(l1), l3 = sa3_->forward(l2);
   Tensor f2 = fp3_->forward(l2.xyz, l2.features, l3.xyz, l3.features);

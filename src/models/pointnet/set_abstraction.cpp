@@ -49,7 +49,7 @@ Tensor GroupMlp::forward(const PointSet& points, const Tensor& centres) {
     h = per_point;  // centre 0: nothing to subtract, one group of all points
   } else {
     S = scale.nsample;
-    const Tensor idx = geograd::points::ball_query(points.xyz, centres, scale.radius, scale.nsample);  // (B, M, S)
+    const Tensor idx = points::ball_query(points.xyz, centres, scale.radius, scale.nsample);  // (B, M, S)
     const Tensor centre_term = linear(centres, slice(first->weight, 1, 0, 3));             // (B, M, C1)
     h = reshape(gather_points(per_point, idx, "SetAbstraction") - unsqueeze(centre_term, 2), {B, M * S, -1});
   }
@@ -85,7 +85,7 @@ PointSet SetAbstraction::forward(const PointSet& input) {
   } else {
     GEOGRAD_CHECK_SHAPE(npoint <= N, "SetAbstraction: ", npoint, " centres asked of a cloud of ", N,
                         " points (npoint must not exceed N)");
-    out.xyz = gather_points(input.xyz, geograd::points::farthest_point_sample(input.xyz, npoint), "SetAbstraction");
+    out.xyz = gather_points(input.xyz, points::farthest_point_sample(input.xyz, npoint), "SetAbstraction");
   }
   std::vector<Tensor> parts;
   for (const auto& b : branches) parts.push_back(b->forward(input, out.xyz));

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "geograd/models/points/network.h"
+#include "geograd/models/pointcloud/network.h"
 #include "geograd/nn/linear.h"
 #include "geograd/nn/norm.h"
 
@@ -31,7 +31,7 @@ Tensor linear_bn_lrelu(const Tensor& x, const nn::Linear& linear, nn::BatchNorm&
 Tensor bn_lrelu(const Tensor& x, nn::BatchNorm& bn);
 
 // The base of both networks: registration under the reference's names.
-class DgcnnNetwork : public points::PointNetwork {
+class DgcnnNetwork : public pointcloud::PointNetwork {
  protected:
   // Registers the BatchNorm as `bn_name` and the convolution (in -> out, no bias)
   // as "<conv_name>.0".

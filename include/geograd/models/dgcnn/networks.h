@@ -29,13 +29,13 @@
 #include <vector>
 
 #include "geograd/models/dgcnn/blocks.h"
-#include "geograd/models/points/config.h"
+#include "geograd/models/pointcloud/config.h"
 #include "geograd/nn/dropout.h"
 
 namespace geograd::models::dgcnn {
 
-using points::PointBatch;
-using points::PointModelConfig;
+using pointcloud::PointBatch;
+using pointcloud::PointModelConfig;
 
 // (B, N, 3) xyz with the (B, N, F) extra features appended when the config has them.
 Tensor point_input(const PointBatch& batch, const PointModelConfig& config, const char* network);

@@ -9,8 +9,8 @@
 #include <memory>
 #include <vector>
 
-#include "geograd/models/points/config.h"
-#include "geograd/models/points/network.h"
+#include "geograd/models/pointcloud/config.h"
+#include "geograd/models/pointcloud/network.h"
 #include "geograd/nn/mlp.h"
 
 namespace geograd::models::pointnet {
@@ -49,9 +49,9 @@ Tensor gather_points(const Tensor& x, const Tensor& idx, const char* who);
 // Checks a batch against the config: xyz (B, N, 3) float with N > 1; features
 // (B, N, input_features) exactly when input_features > 0; category (B,
 // num_categories) exactly when num_categories > 0. Errors name `who`.
-void check_batch(const points::PointBatch& batch, const points::PointModelConfig& config, const char* who);
+void check_batch(const pointcloud::PointBatch& batch, const pointcloud::PointModelConfig& config, const char* who);
 // [x, batch.features] on the last dim, or x when there are no extra features.
-Tensor append_features(const Tensor& x, const points::PointBatch& batch);
+Tensor append_features(const Tensor& x, const pointcloud::PointBatch& batch);
 
 // The reference size scaled to a smaller cloud: ref * num_points / 1024, at least
 // 1, never above ref (so the reference's 1024-point sizes are kept for larger clouds).

@@ -12,14 +12,14 @@
 // the last forward() (undefined without the feature T-Net).
 #include <memory>
 
-#include "geograd/models/points/config.h"
-#include "geograd/models/points/network.h"
+#include "geograd/models/pointcloud/config.h"
+#include "geograd/models/pointcloud/network.h"
 #include "geograd/models/pointnet/tnet.h"
 
 namespace geograd::models::pointnet {
 
-using points::PointBatch;
-using points::PointModelConfig;
+using pointcloud::PointBatch;
+using pointcloud::PointModelConfig;
 
 // Layer widths beyond the config: the reference's by default (small ones keep the
 // golden test's files small).
@@ -40,7 +40,7 @@ struct PointNetOptions {
   PointNetWidths widths;
 };
 
-class PointNetClassifier : public points::PointNetwork {
+class PointNetClassifier : public pointcloud::PointNetwork {
  public:
   explicit PointNetClassifier(const PointModelConfig& config, const PointNetOptions& options = {});
   Tensor forward(const PointBatch& batch) override;  // (B, num_classes)
@@ -57,7 +57,7 @@ class PointNetClassifier : public points::PointNetwork {
   Tensor aux_;
 };
 
-class PointNetSegmenter : public points::PointNetwork {
+class PointNetSegmenter : public pointcloud::PointNetwork {
  public:
   explicit PointNetSegmenter(const PointModelConfig& config, const PointNetOptions& options = {});
   Tensor forward(const PointBatch& batch) override;  // (B, N, num_classes)

@@ -23,8 +23,8 @@
 
 #include "geograd/models/pointnet/feature_propagation.h"
 #include "geograd/models/pointnet/set_abstraction.h"
-#include "geograd/models/points/config.h"
-#include "geograd/models/points/network.h"
+#include "geograd/models/pointcloud/config.h"
+#include "geograd/models/pointcloud/network.h"
 #include "geograd/nn/linear.h"
 
 namespace geograd::models::pointnet {
@@ -38,26 +38,26 @@ struct PointNet2Widths {
   std::vector<int64_t> fp3{256, 256}, fp2{256, 128}, fp1{128, 128, 128}, seg_head{128};
 };
 
-class PointNet2Classifier : public points::PointNetwork {
+class PointNet2Classifier : public pointcloud::PointNetwork {
  public:
-  explicit PointNet2Classifier(const points::PointModelConfig& config, const PointNet2Widths& widths = {});
-  Tensor forward(const points::PointBatch& batch) override;  // (B, num_classes)
-  const points::PointModelConfig& config() const { return config_; }
+  explicit PointNet2Classifier(const pointcloud::PointModelConfig& config, const PointNet2Widths& widths = {});
+  Tensor forward(const pointcloud::PointBatch& batch) override;  // (B, num_classes)
+  const pointcloud::PointModelConfig& config() const { return config_; }
 
  private:
-  points::PointModelConfig config_;
+  pointcloud::PointModelConfig config_;
   std::shared_ptr<SetAbstraction> sa1_, sa2_, sa3_;
   std::shared_ptr<nn::MLP> head_;
 };
 
-class PointNet2Segmenter : public points::PointNetwork {
+class PointNet2Segmenter : public pointcloud::PointNetwork {
  public:
-  explicit PointNet2Segmenter(const points::PointModelConfig& config, const PointNet2Widths& widths = {});
-  Tensor forward(const points::PointBatch& batch) override;  // (B, N, num_classes)
-  const points::PointModelConfig& config() const { return config_; }
+  explicit PointNet2Segmenter(const pointcloud::PointModelConfig& config, const PointNet2Widths& widths = {});
+  Tensor forward(const pointcloud::PointBatch& batch) override;  // (B, N, num_classes)
+  const pointcloud::PointModelConfig& config() const { return config_; }
 
  private:
-  points::PointModelConfig config_;
+  pointcloud::PointModelConfig config_;
   std::shared_ptr<SetAbstraction> sa1_, sa2_, sa3_;
   std::shared_ptr<FeaturePropagation> fp3_, fp2_, fp1_;
   std::shared_ptr<nn::MLP> head_;

@@ -1,4 +1,4 @@
-#include "geograd/models/points/train.h"
+#include "geograd/models/pointcloud/train.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 #include "geograd/core/error.h"
 #include "geograd/core/random.h"
 #include "geograd/models/pointnet/set_abstraction.h"
-#include "geograd/models/points/config_json.h"
-#include "geograd/models/points/data.h"
-#include "geograd/models/points/evaluate.h"
-#include "geograd/models/points/model_file.h"
+#include "geograd/models/pointcloud/config_json.h"
+#include "geograd/models/pointcloud/data.h"
+#include "geograd/models/pointcloud/evaluate.h"
+#include "geograd/models/pointcloud/model_file.h"
 #include "geograd/nn/init.h"
 #include "geograd/nn/linear.h"
 #include "geograd/nn/norm.h"
@@ -18,7 +18,7 @@
 #include "geograd/optim/adam.h"
 #include "geograd/optim/sgd.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 double torch_label_smoothing(double eps, int num_classes) {
   GEOGRAD_CHECK(num_classes >= 2, "label smoothing needs at least 2 classes");
@@ -125,7 +125,7 @@ class PointTask : public train::Task {
 
   std::map<std::string, double> evaluate() override {
     if (test_.empty()) return {};
-    const PointEvalResult r = points::evaluate(*model_.net, test_, model_.config, recipe_.batch_size);
+    const PointEvalResult r = pointcloud::evaluate(*model_.net, test_, model_.config, recipe_.batch_size);
     if (model_.config.task == models::Task::Segmentation) {
       std::map<std::string, double> m{{"accuracy", r.accuracy}, {"miou", r.miou}};
       if (r.has_faces) m["face_accuracy"] = r.face_accuracy;
@@ -224,4 +224,4 @@ train::TrainSummary train_points(const models::TrainRequest& req, const NetworkB
   return train::fit(task, *optimizer, scheduler, opt);
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

@@ -1,10 +1,10 @@
-#include "geograd/models/points/augment.h"
+#include "geograd/models/pointcloud/augment.h"
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 namespace {
 // p' = R p for a 3 x 3 row-major R.
@@ -76,4 +76,4 @@ void augment_cloud(float* xyz, float* normals, int32_t* labels, int64_t n, const
   }
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

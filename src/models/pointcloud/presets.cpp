@@ -1,9 +1,9 @@
-#include "geograd/models/points/presets.h"
+#include "geograd/models/pointcloud/presets.h"
 
 #include "geograd/core/error.h"
-#include "geograd/models/points/config_json.h"
+#include "geograd/models/pointcloud/config_json.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 namespace {
 
@@ -149,4 +149,4 @@ const PointPreset& find_point_preset(const std::string& name) {
   throw Error("unknown point-model preset '" + name + "' (known: " + known + ")");
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

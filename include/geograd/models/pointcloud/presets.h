@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "geograd/models/points/config.h"
+#include "geograd/models/pointcloud/config.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 // Per-cloud augmentation of the training split, drawn fresh every epoch, in
 // this order (the order of the references' providers):
@@ -66,4 +66,4 @@ const std::vector<PointPreset>& point_presets();
 // Throws geograd::Error listing the known names.
 const PointPreset& find_point_preset(const std::string& name);
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

@@ -33,11 +33,11 @@
 
 #include "geograd/io/point_io.h"
 #include "geograd/models/dataset.h"
-#include "geograd/models/points/config.h"
-#include "geograd/models/points/network.h"
-#include "geograd/models/points/presets.h"
+#include "geograd/models/pointcloud/config.h"
+#include "geograd/models/pointcloud/network.h"
+#include "geograd/models/pointcloud/presets.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 struct PointExample {
   std::string name, path;
@@ -106,4 +106,4 @@ Batch make_batch(const std::vector<const PointExample*>& examples, const PointMo
                  const PointAugment* augment = nullptr, uint64_t seed = 0, int epoch = 0,
                  const std::vector<int64_t>& example_ids = {});
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

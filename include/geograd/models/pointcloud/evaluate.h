@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "geograd/models/file_score.h"
-#include "geograd/models/points/data.h"
+#include "geograd/models/pointcloud/data.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 // Softmax probabilities in eval mode without a graph, batch by batch:
 // classification (S, C); segmentation (S, N, C).
@@ -62,4 +62,4 @@ template <class T>
 std::vector<int32_t> nearest_labels(const std::vector<T>& queries, const std::vector<T>& points,
                                     const int32_t* labels);
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

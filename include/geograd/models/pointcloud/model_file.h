@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "geograd/io/checkpoint.h"
-#include "geograd/models/points/factory.h"
+#include "geograd/models/pointcloud/factory.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 struct PointModel {
   std::unique_ptr<PointNetwork> net;
@@ -30,4 +30,4 @@ void save_point_model(const std::string& path, const PointModel& model,
 PointModel load_point_model(const std::string& path, std::map<std::string, Tensor>* optimizer_state = nullptr,
                             const NetworkBuilder& build = make_point_network);
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

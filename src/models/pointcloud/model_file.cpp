@@ -1,10 +1,10 @@
-#include "geograd/models/points/model_file.h"
+#include "geograd/models/pointcloud/model_file.h"
 
 #include "geograd/core/error.h"
 #include "geograd/nn/checkpoint.h"
-#include "geograd/models/points/config_json.h"
+#include "geograd/models/pointcloud/config_json.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 void save_point_model(const std::string& path, const PointModel& model, const std::map<std::string, std::string>& extra,
                       const std::map<std::string, Tensor>& optimizer_state) {
@@ -42,4 +42,4 @@ PointModel load_point_model(const std::string& path, std::map<std::string, Tenso
   return m;
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

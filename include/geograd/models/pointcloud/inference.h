@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "geograd/models/classification.h"
-#include "geograd/models/points/data.h"
-#include "geograd/models/points/model_file.h"
+#include "geograd/models/pointcloud/data.h"
+#include "geograd/models/pointcloud/model_file.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 using CloudClassification = models::Classification;
 // How the model reads a file: its num_points, k, normals, and the checkpoint's seed.
@@ -44,4 +44,4 @@ CloudSegmentation segment_file(PointModel& model, const std::string& path);
 // Throws IoError for a missing input or a directory without such files.
 std::vector<std::string> collect_point_files(const std::vector<std::string>& inputs);
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

@@ -3,7 +3,7 @@
 // training, evaluation and inference code: one batch of clouds in, logits out.
 #include "geograd/nn/module.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 // One batch of point clouds, channels-last, float32.
 struct PointBatch {
@@ -21,4 +21,4 @@ class PointNetwork : public nn::Module {
   virtual Tensor auxiliary_loss() const { return {}; }
 };
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

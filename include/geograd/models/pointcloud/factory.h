@@ -3,10 +3,10 @@
 #include <functional>
 #include <memory>
 
-#include "geograd/models/points/config.h"
-#include "geograd/models/points/network.h"
+#include "geograd/models/pointcloud/config.h"
+#include "geograd/models/pointcloud/network.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 // dgcnn -> DgcnnClassifier / DgcnnSegmenter; pointnet -> PointNetClassifier /
 // PointNetSegmenter; pointnet2_ssg / pointnet2_msg -> PointNet2Classifier;
@@ -18,4 +18,4 @@ std::unique_ptr<PointNetwork> make_point_network(const PointModelConfig& config)
 // e.g. a test, supplies its own).
 using NetworkBuilder = std::function<std::unique_ptr<PointNetwork>(const PointModelConfig&)>;
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

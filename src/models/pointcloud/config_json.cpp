@@ -1,11 +1,11 @@
-#include "geograd/models/points/config_json.h"
+#include "geograd/models/pointcloud/config_json.h"
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "geograd/core/error.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 const std::vector<std::string>& point_architectures() {
   static const std::vector<std::string> names = {"dgcnn", "pointnet", "pointnet2_ssg", "pointnet2_msg"};
@@ -94,4 +94,4 @@ PointModelConfig config_from_json(const std::string& text) {
   return c;
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

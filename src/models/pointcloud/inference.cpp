@@ -1,14 +1,14 @@
-#include "geograd/models/points/inference.h"
+#include "geograd/models/pointcloud/inference.h"
 
 #include <filesystem>
 
 #include "geograd/core/error.h"
 #include "geograd/io/point_io.h"
 #include "geograd/models/dataset.h"
-#include "geograd/models/points/data.h"
-#include "geograd/models/points/evaluate.h"
+#include "geograd/models/pointcloud/data.h"
+#include "geograd/models/pointcloud/evaluate.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 namespace fs = std::filesystem;
 
@@ -65,4 +65,4 @@ std::vector<std::string> collect_point_files(const std::vector<std::string>& inp
   return collect_files(inputs, io::is_point_cloud_file, "point-cloud or mesh files (.ply .xyz .txt .pts .obj .off .stl)");
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

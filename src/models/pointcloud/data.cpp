@@ -1,4 +1,4 @@
-#include "geograd/models/points/data.h"
+#include "geograd/models/pointcloud/data.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,11 +13,11 @@
 #include "geograd/mesh/edge_table.h"
 #include "geograd/models/meshcnn/data.h"
 #include "geograd/models/meshcnn/evaluate.h"
-#include "geograd/models/points/augment.h"
+#include "geograd/models/pointcloud/augment.h"
 #include "geograd/points/surface_sample.h"
 #include "geograd/points/unit_sphere.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 namespace fs = std::filesystem;
 
@@ -39,13 +39,13 @@ void check_sizes(const std::string& path, const CloudOptions& o) {
 // normalisation it applied.
 PointExample sample_mesh(const std::string& path, const std::vector<double>& vertices,
                          const std::vector<int32_t>& faces, const CloudOptions& o, std::vector<int32_t>& face_of,
-                         ::geograd::points::UnitSphereMap* map = nullptr) {
+                         points::UnitSphereMap* map = nullptr) {
   PointExample ex;
   ex.path = path;
   ex.name = fs::path(path).stem().string();
-  ::geograd::points::SurfaceSample s;
+  points::SurfaceSample s;
   try {
-    s = ::geograd::points::sample_surface(vertices, faces, o.num_points, file_seed(o.seed, ex.name));
+    s = points::sample_surface(vertices, faces, o.num_points, file_seed(o.seed, ex.name));
   } catch (const Error& e) {
     throw IoError(path + ": " + e.what());  // the sampler does not know the file
   }
@@ -53,7 +53,7 @@ PointExample sample_mesh(const std::string& path, const std::vector<double>& ver
   ex.normals = std::move(s.normals);
   face_of = std::move(s.face);
   if (o.keep_original) ex.original_xyz = ex.xyz;
-  const ::geograd::points::UnitSphereMap m = ::geograd::points::fit_unit_sphere(ex.xyz, path);
+  const points::UnitSphereMap m = points::fit_unit_sphere(ex.xyz, path);
   if (map) *map = m;
   return ex;
 }
@@ -85,7 +85,7 @@ PointExample load_cloud(const io::PointCloud& cloud, const std::string& path, co
     ex.normals.assign(q, q + 3 * static_cast<int64_t>(o.num_points));
   }
   if (o.keep_original) ex.original_xyz = ex.xyz;
-  ::geograd::points::fit_unit_sphere(ex.xyz, path);
+  points::fit_unit_sphere(ex.xyz, path);
   return ex;
 }
 
@@ -112,7 +112,7 @@ PointExample load_labelled_mesh(const std::string& mesh_path, const std::string&
     throw IoError(std::string(e.what()) + " (labels from " + eseg_path + ")");
   }
   std::vector<int32_t> face_of;
-  ::geograd::points::UnitSphereMap map;
+  points::UnitSphereMap map;
   PointExample ex = sample_mesh(mesh_path, soup.vertices, kept, o, face_of, &map);
   ex.point_labels.resize(face_of.size());
   for (size_t i = 0; i < face_of.size(); ++i) ex.point_labels[i] = face_label[face_of[i]];
@@ -176,4 +176,4 @@ Batch make_batch(const std::vector<const PointExample*>& examples, const PointMo
   return batch;
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

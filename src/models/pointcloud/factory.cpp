@@ -1,12 +1,12 @@
-#include "geograd/models/points/factory.h"
+#include "geograd/models/pointcloud/factory.h"
 
 #include "geograd/core/error.h"
 #include "geograd/models/dgcnn/networks.h"
-#include "geograd/models/points/config_json.h"
+#include "geograd/models/pointcloud/config_json.h"
 #include "geograd/models/pointnet/pointnet.h"
 #include "geograd/models/pointnet/pointnet2.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 std::unique_ptr<PointNetwork> make_point_network(const PointModelConfig& c) {
   const std::string family = architecture_family(c.architecture);  // throws for an unknown name
@@ -24,4 +24,4 @@ std::unique_ptr<PointNetwork> make_point_network(const PointModelConfig& c) {
   return std::make_unique<pointnet::PointNet2Segmenter>(c);
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

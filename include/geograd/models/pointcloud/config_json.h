@@ -3,9 +3,9 @@
 #include <string>
 #include <vector>
 
-#include "geograd/models/points/config.h"
+#include "geograd/models/pointcloud/config.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 std::string to_json(const PointModelConfig& config);
 // Throws geograd::Error naming the missing or bad field.
@@ -23,4 +23,4 @@ bool is_point_architecture(const std::string& architecture);
 const char* task_code(Task task);
 Task parse_task_code(const std::string& code);
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

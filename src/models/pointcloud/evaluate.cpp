@@ -1,4 +1,4 @@
-#include "geograd/models/points/evaluate.h"
+#include "geograd/models/pointcloud/evaluate.h"
 
 #include <algorithm>
 #include <cstring>
@@ -8,7 +8,7 @@
 #include "geograd/ops/ops.h"
 #include "geograd/points/knn.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 Tensor predict(PointNetwork& net, const std::vector<const PointExample*>& examples, const PointModelConfig& c,
                int batch_size) {
@@ -37,7 +37,7 @@ std::vector<int32_t> nearest_labels(const std::vector<T>& queries, const std::ve
     return Tensor::from_vector(std::vector<float>(v.begin(), v.end()), Shape{1, static_cast<int64_t>(v.size() / 3), 3});
   };
   const std::vector<int32_t> nearest =
-      ::geograd::points::knn_search(to_tensor(queries), to_tensor(points), 1).index.template to_vector<int32_t>();
+      points::knn_search(to_tensor(queries), to_tensor(points), 1).index.template to_vector<int32_t>();
   std::vector<int32_t> out(nearest.size());
   for (size_t i = 0; i < nearest.size(); ++i) out[i] = labels[nearest[i]];
   return out;
@@ -158,4 +158,4 @@ PointEvalResult evaluate(PointNetwork& net, const std::vector<PointExample>& exa
   return r;
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

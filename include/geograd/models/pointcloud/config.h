@@ -2,12 +2,12 @@
 // The configuration of a point-cloud network: which architecture, which task, and
 // the sizes the architecture takes. It is stored in a checkpoint's metadata (as
 // JSON), so one file rebuilds the network. Presets with the reference recipes
-// live in models/points/presets.h.
+// live in models/pointcloud/presets.h.
 #include <string>
 
 #include "geograd/models/task.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 struct PointModelConfig {
   std::string architecture;   // "dgcnn", "pointnet", "pointnet2_ssg", "pointnet2_msg"
@@ -23,4 +23,4 @@ struct PointModelConfig {
   double regularizer_weight = 0.001;  // PointNet: weight of the feature-transform regulariser
 };
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

@@ -1,5 +1,5 @@
 #pragma once
-// Training a point model on a dataset folder (layouts in models/points/data.h):
+// Training a point model on a dataset folder (layouts in models/pointcloud/data.h):
 // the preset's network and recipe (epochs, batch, lr, points, k and seed
 // overridable, normals as input on request), the recipe's optimiser and
 // schedule, and the shared trainer (progress, metrics.jsonl, curves, best/last
@@ -12,12 +12,12 @@
 // channel; the references drop incomplete batches altogether).
 #include <string>
 
-#include "geograd/models/points/factory.h"
-#include "geograd/models/points/presets.h"
+#include "geograd/models/pointcloud/factory.h"
+#include "geograd/models/pointcloud/presets.h"
 #include "geograd/models/train_request.h"
 #include "geograd/train/trainer.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 // The options of models::TrainRequest::options it reads (`geograd train`'s
 // point-model flags): points, k, rotate, normals.
@@ -36,4 +36,4 @@ double bn_momentum_at(const PointRecipe& recipe, int epoch);
 train::TrainSummary train_points(const models::TrainRequest& request,
                                  const NetworkBuilder& build = make_point_network);
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud

@@ -1,12 +1,12 @@
 // The point-cloud networks (DGCNN, PointNet, PointNet++) as one model family
 // (models/family.h): they share presets, data, training and inference code.
 #include "geograd/models/family.h"
-#include "geograd/models/points/config_json.h"
-#include "geograd/models/points/evaluate.h"
-#include "geograd/models/points/inference.h"
-#include "geograd/models/points/train.h"
+#include "geograd/models/pointcloud/config_json.h"
+#include "geograd/models/pointcloud/evaluate.h"
+#include "geograd/models/pointcloud/inference.h"
+#include "geograd/models/pointcloud/train.h"
 
-namespace geograd::models::points {
+namespace geograd::models::pointcloud {
 
 namespace {
 
@@ -43,7 +43,7 @@ class PointCloudModel final : public Model {
                   " was trained on");
     GEOGRAD_CHECK(!listing.samples.empty(), request.data_dir, ": the ", request.split, " split has no files");
     const PointEvalResult r =
-        points::evaluate(*model_.net, load_split(listing, c.task, cloud_options(model_)), c, request.batch_size);
+        pointcloud::evaluate(*model_.net, load_split(listing, c.task, cloud_options(model_)), c, request.batch_size);
     Evaluation e;
     e.task = c.task;
     e.unit = "clouds";
@@ -73,7 +73,7 @@ std::vector<PresetInfo> preset_infos() {
 }  // namespace
 
 const Family& family() {
-  static const Family f{"points",
+  static const Family f{"pointcloud",
                         "point-model",
                         preset_infos(),
                         train_options(),
@@ -83,4 +83,4 @@ const Family& family() {
   return f;
 }
 
-}  // namespace geograd::models::points
+}  // namespace geograd::models::pointcloud
