@@ -257,13 +257,22 @@ std::vector<std::string> collect_files(const std::vector<std::string>& inputs,
                                        const std::function<bool(const std::string&)>& wanted, const std::string& kinds) {
   std::vector<std::string> out;
   for (const std::string& in : inputs) {
-    GEOGRAD_CHECK_AS(IoError, fs::exists(in), in, ": no such file or directory");
-    if (!fs::is_directory(in)) {
+    std::error_code ec;
+    const fs::file_status status = fs::status(in, ec);
+    if (!fs::exists(status) && !fs::is_symlink(fs::symlink_status(in, ec)))
+      throw IoError(in + ": no such file or directory");
+    if (!fs::is_directory(status)) {
       out.push_back(in);
       continue;
     }
     const std::vector<std::string> found = sorted_listing(
-        in, [&](const fs::directory_entry& e) { return e.is_regular_file() && wanted(e.path().string()); }, true);
+        in,
+        [&](const fs::directory_entry& e) {
+          // A link that cannot be followed (a loop, a missing target) is kept: its reader says what is wrong.
+          std::error_code ec;
+          return (e.is_regular_file(ec) || e.is_symlink(ec)) && wanted(e.path().string());
+        },
+        true);
     GEOGRAD_CHECK_AS(IoError, !found.empty(), in, ": no ", kinds, " in this directory");
     out.insert(out.end(), found.begin(), found.end());
   }

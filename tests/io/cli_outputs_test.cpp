@@ -136,3 +136,29 @@ TEST_F(CliOutputs, AMeshFarBelowTheModelsResolutionIsClassifiedWithAWarning) {
                             "/shrec_16_mini/alien/test/T124.obj'");
   EXPECT_EQ(usual.err, "") << usual.err;
 }
+
+TEST_F(CliOutputs, KeepGoingClassifiesWhatItCanAndNamesTheRest) {
+  const std::string meshes = dir.file("meshes");
+  fs::create_directories(meshes);
+  fs::copy_file(kData + "/shrec_16_mini/alien/test/T124.obj", meshes + "/a_good.obj");
+  geograd::testing::write_bytes(meshes + "/b_broken.obj", "v 0 0 0\nf 1 2 3\n");
+  fs::create_symlink("c_loop.obj", meshes + "/c_loop.obj");  // a link to itself
+  const std::string args = "classify --model '" + kData + "/models/shrec_16.safetensors' '" + meshes + "'";
+  // Without --keep-going the first bad file stops the command, naming it.
+  const Outcome stop = run(args);
+  EXPECT_EQ(stop.exit_code, 1) << stop.err;
+  EXPECT_TRUE(contains(stop.err, "b_broken.obj")) << stop.err;
+  const Outcome text = run(args + " --keep-going");
+  EXPECT_EQ(text.exit_code, 1) << text.err;
+  EXPECT_TRUE(contains(text.out, "a_good.obj: ")) << text.out;
+  EXPECT_TRUE(contains(text.err, "b_broken.obj")) << text.err;
+  EXPECT_TRUE(contains(text.err, "c_loop.obj")) << text.err;
+  EXPECT_TRUE(contains(text.err, "2 of 3 files could not be classified")) << text.err;
+  const Outcome json = run(args + " --keep-going --json -q");
+  EXPECT_EQ(json.exit_code, 1) << json.err;
+  const nlohmann::json arr = nlohmann::json::parse(json.out);
+  ASSERT_EQ(arr.size(), 3u);
+  EXPECT_TRUE(arr[0].contains("class"));
+  EXPECT_TRUE(contains(arr[1]["error"].get<std::string>(), "b_broken.obj")) << arr[1];
+  EXPECT_TRUE(contains(arr[2]["error"].get<std::string>(), "c_loop.obj")) << arr[2];
+}

@@ -62,7 +62,9 @@ class Model {
   virtual Task task() const = 0;
   virtual const std::vector<std::string>& class_names() const = 0;
   // inputs: files, or directories walked for the files the model reads.
-  virtual std::vector<Classification> classify(const std::vector<std::string>& inputs) = 0;
+  // keep_going: a file that cannot be read gets a result holding its error
+  // (Classification::error) and the others are still classified.
+  virtual std::vector<Classification> classify(const std::vector<std::string>& inputs, bool keep_going = false) = 0;
   virtual Segmentation segment(const std::string& path) = 0;
   virtual Evaluation evaluate(const EvalRequest& request) = 0;
 };

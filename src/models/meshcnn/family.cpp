@@ -18,8 +18,8 @@ class MeshCnnModel final : public Model {
   Task task() const override { return model_.net->config().task; }
   const std::vector<std::string>& class_names() const override { return model_.class_names; }
 
-  std::vector<Classification> classify(const std::vector<std::string>& inputs) override {
-    return meshcnn::classify(model_, collect_mesh_files(inputs));
+  std::vector<Classification> classify(const std::vector<std::string>& inputs, bool keep_going) override {
+    return meshcnn::classify(model_, collect_mesh_files(inputs), 16, keep_going);
   }
 
   models::Segmentation segment(const std::string& path) override {

@@ -22,22 +22,24 @@ std::vector<std::string> warnings_of(const mesh::PreparedMesh& prepared, const N
 }
 }  // namespace
 
-std::vector<Classification> classify(MeshModel& model, const std::vector<std::string>& paths, int batch_size) {
+std::vector<Classification> classify(MeshModel& model, const std::vector<std::string>& paths, int batch_size,
+                                     bool keep_going) {
   const NetConfig& c = model.net->config();
   GEOGRAD_CHECK(c.task == Task::Classification, "this model segments meshes; use `geograd segment`");
   struct Loaded {
     MeshInput input;
     std::vector<std::string> warnings;
   };
-  const std::vector<Loaded> loaded = load_all<Loaded>(paths, [&](const std::string& path) {
+  const auto load = [&](const std::string& path) {
     const mesh::PreparedMesh prepared = prepare_for(path, c);
     return Loaded{make_input(prepared, model.stats), warnings_of(prepared, c)};
-  });
-  std::vector<const MeshInput*> ptrs;
-  for (const Loaded& l : loaded) ptrs.push_back(&l.input);
-  std::vector<Classification> out = classifications(paths, predict(*model.net, ptrs, batch_size));
-  for (size_t i = 0; i < out.size(); ++i) out[i].warnings = loaded[i].warnings;
-  return out;
+  };
+  const auto probabilities = [&](const std::vector<const Loaded*>& loaded) {
+    std::vector<const MeshInput*> inputs;
+    for (const Loaded* l : loaded) inputs.push_back(&l->input);
+    return predict(*model.net, inputs, batch_size);
+  };
+  return classify_loaded<Loaded>(paths, load, probabilities, keep_going);
 }
 
 Segmentation segment(MeshModel& model, const std::string& path) {

@@ -17,8 +17,8 @@ class PointCloudModel final : public Model {
   Task task() const override { return model_.config.task; }
   const std::vector<std::string>& class_names() const override { return model_.class_names; }
 
-  std::vector<Classification> classify(const std::vector<std::string>& inputs) override {
-    return classify_files(model_, collect_point_files(inputs));
+  std::vector<Classification> classify(const std::vector<std::string>& inputs, bool keep_going) override {
+    return classify_files(model_, collect_point_files(inputs), 16, keep_going);
   }
 
   Segmentation segment(const std::string& path) override {

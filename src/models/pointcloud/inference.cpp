@@ -22,17 +22,14 @@ CloudOptions cloud_options(const PointModel& model) {
 }
 
 std::vector<CloudClassification> classify_files(PointModel& model, const std::vector<std::string>& paths,
-                                                int batch_size) {
+                                                int batch_size, bool keep_going) {
   const PointModelConfig& c = model.config;
   GEOGRAD_CHECK(c.task == Task::Classification, "this model segments point clouds; use `geograd segment`");
   const CloudOptions o = cloud_options(model);
-  const std::vector<PointExample> clouds =
-      load_all<PointExample>(paths, [&](const std::string& path) { return load_cloud(path, o); });
-  std::vector<const PointExample*> ptrs;
-  for (const PointExample& ex : clouds) ptrs.push_back(&ex);
-  std::vector<CloudClassification> out = classifications(paths, predict(*model.net, ptrs, c, batch_size));
-  for (size_t i = 0; i < out.size(); ++i) out[i].warnings = clouds[i].warnings;
-  return out;
+  return classify_loaded<PointExample>(
+      paths, [&](const std::string& path) { return load_cloud(path, o); },
+      [&](const std::vector<const PointExample*>& clouds) { return predict(*model.net, clouds, c, batch_size); },
+      keep_going);
 }
 
 CloudSegmentation segment_file(PointModel& model, const std::string& path) {

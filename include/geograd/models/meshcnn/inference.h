@@ -11,7 +11,10 @@
 namespace geograd::models::meshcnn {
 
 using models::Classification;
-std::vector<Classification> classify(MeshModel& model, const std::vector<std::string>& paths, int batch_size = 16);
+// keep_going: a file that cannot be read becomes a result holding its error
+// (models/classification.h) instead of stopping the call.
+std::vector<Classification> classify(MeshModel& model, const std::vector<std::string>& paths, int batch_size = 16,
+                                     bool keep_going = false);
 
 struct Segmentation {
   std::string path;

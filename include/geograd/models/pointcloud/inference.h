@@ -15,8 +15,9 @@ using CloudClassification = models::Classification;
 // How the model reads a file: its num_points, k, normals, and the checkpoint's seed.
 CloudOptions cloud_options(const PointModel& model);
 
+// keep_going: as meshcnn::classify's.
 std::vector<CloudClassification> classify_files(PointModel& model, const std::vector<std::string>& paths,
-                                                int batch_size = 16);
+                                                int batch_size = 16, bool keep_going = false);
 
 // The model labels the num_points points it sees; the whole input then takes
 // the label of the nearest of them: every point of a point cloud, and every face
