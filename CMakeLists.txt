@@ -52,7 +52,20 @@ else()
 endif()
 # The register-tiled neighbour GEMMs: acc += a * b must become one fused multiply-add.
 set_source_files_properties(src/tensor/gemm_rows.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
-add_library(geograd_core STATIC ${GEOGRAD_SOURCES})
+# src/recon/ is the only code that includes CGAL. It compiles as an object library of
+# its own so that CGAL::CGAL's compile flags (-frounding-math, its include paths)
+# reach those files and no others; geograd_core takes the objects and links CGAL's
+# libraries (GMP, MPFR) without its compile flags ($<LINK_ONLY:>).
+list(FILTER GEOGRAD_SOURCES EXCLUDE REGEX "/src/recon/")
+file(GLOB_RECURSE GEOGRAD_RECON_SOURCES CONFIGURE_DEPENDS src/recon/*.cpp)
+add_library(geograd_recon OBJECT ${GEOGRAD_RECON_SOURCES})
+set_target_properties(geograd_recon PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(geograd_recon PRIVATE include)
+target_compile_features(geograd_recon PRIVATE cxx_std_17)
+target_link_libraries(geograd_recon PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX CGAL::CGAL)
+target_compile_options(geograd_recon PRIVATE ${GEOGRAD_PUBLIC_FLAGS} ${GEOGRAD_WARNINGS})
+
+add_library(geograd_core STATIC ${GEOGRAD_SOURCES} $<TARGET_OBJECTS:geograd_recon>)
 add_library(geograd::core ALIAS geograd_core)
 set_target_properties(geograd_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
 target_include_directories(geograd_core PUBLIC
@@ -62,7 +75,7 @@ target_compile_definitions(geograd_core PRIVATE GEOGRAD_VERSION="${PROJECT_VERSI
 target_compile_features(geograd_core PUBLIC cxx_std_17)
 target_link_libraries(geograd_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)
+  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json $<LINK_ONLY:CGAL::CGAL>)
 target_compile_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_FLAGS} PRIVATE ${GEOGRAD_WARNINGS})
 target_link_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_LINK_FLAGS})
 # FLANN (kd-tree kNN, src/points/knn_kdtree.cpp only): its C++ API is header-only

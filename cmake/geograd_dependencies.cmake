@@ -7,7 +7,10 @@ set(GEOGRAD_DEPENDENCIES
   "Eigen3 3.4 NO_MODULE"
   "OpenMP"
   "OpenMesh"
-  "nlohmann_json 3.10")
+  "nlohmann_json 3.10"
+  # Last: CGAL's config appends its own Find modules (FindOpenMesh among them)
+  # to CMAKE_MODULE_PATH, which must not shadow the finds above.
+  "CGAL 5.5")
 
 foreach(dep IN LISTS GEOGRAD_DEPENDENCIES)
   separate_arguments(dep_args UNIX_COMMAND "${dep}")
