@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "geograd/core/error.h"
 
@@ -25,26 +26,35 @@ void check_range(const OptionSpec& spec, double v) {
 
 }  // namespace
 
+namespace {
+OptionSpec spec(std::string name, OptionSpec::Kind kind, std::string help, double min, double max) {
+  OptionSpec s;
+  s.name = std::move(name), s.kind = kind, s.help = std::move(help), s.min = min, s.max = max;
+  return s;
+}
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
 OptionSpec OptionSpec::flag(std::string name, std::string help) {
-  return {std::move(name), Kind::Flag, std::move(help)};
+  return spec(std::move(name), Kind::Flag, std::move(help), -kInf, kInf);
 }
 
 OptionSpec OptionSpec::integer(std::string name, std::string help, double min, double max) {
-  return {std::move(name), Kind::Integer, std::move(help), min, max};
+  return spec(std::move(name), Kind::Integer, std::move(help), min, max);
 }
 
 OptionSpec OptionSpec::real(std::string name, std::string help, double min, double max) {
-  return {std::move(name), Kind::Real, std::move(help), min, max};
+  return spec(std::move(name), Kind::Real, std::move(help), min, max);
 }
 
 OptionSpec OptionSpec::text(std::string name, std::string help, std::vector<std::string> choices) {
-  OptionSpec s{std::move(name), Kind::Text, std::move(help)};
+  OptionSpec s = spec(std::move(name), Kind::Text, std::move(help), -kInf, kInf);
   s.choices = std::move(choices);
   return s;
 }
 
 OptionSpec OptionSpec::integers(std::string name, std::string help, double min) {
-  return {std::move(name), Kind::Integers, std::move(help), min};
+  return spec(std::move(name), Kind::Integers, std::move(help), min, kInf);
 }
 
 bool TrainRequest::flag(const std::string& name) const {
