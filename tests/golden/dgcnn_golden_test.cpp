@@ -4,9 +4,13 @@
 // layer, one training-mode step). The torch state_dict is loaded as it is, through
 // dgcnn::from_torch_state (4-D conv weights, "convN.1.*" aliases), and geograd must
 // reproduce the output, the loss, every gradient and the running statistics: in
-// float64 within 1e-9 and in float32 within 1e-4 (max-norm relative). The
+// float64 within 1e-9 (max-norm relative) and in float32 within the bounds
+// golden_util.h derives from float64. The
 // generator chose inputs without near-ties in kNN, max and LeakyReLU.
 #include <gtest/gtest.h>
+
+#include <functional>
+#include <memory>
 
 #include "geograd/models/dgcnn/networks.h"
 #include "geograd/models/pointcloud/config_json.h"
@@ -71,29 +75,33 @@ io::TensorFile without_aliases(const io::TensorFile& file, const nn::Module& mod
   return out;
 }
 
-void check_step(mp::PointNetwork& model, const std::string& file_name, DType dtype) {
-  const double rtol = dtype == DType::F32 ? 1e-4 : 1e-9;
+// One training step of a network from `make` on the file's weights and input.
+void check_step(const std::function<std::unique_ptr<mp::PointNetwork>()>& make, const std::string& file_name,
+                DType dtype) {
   const io::TensorFile file = golden::read_golden(file_name);
-  const auto& t = file.tensors;
-  model.load_state(dgcnn::from_torch_state(golden::with_prefix(file, "state."), model));  // strict
-  model.to(dtype);
-  model.train();
-  mp::PointBatch batch;
-  batch.xyz = t.at("input").to(dtype).set_requires_grad();
-  const Tensor out = model.forward(batch);
-  Tensor loss;
-  if (t.count("target")) {
-    CrossEntropyOptions o;
-    o.label_smoothing = mp::torch_label_smoothing(0.2, static_cast<int>(out.size(1)));
-    loss = cross_entropy(out, t.at("target"), o);
-  } else {
-    loss = sum(out * t.at("loss_weights").to(dtype));
-  }
-  loss.backward();
-  golden::expect_close(out, t.at("output"), rtol, "output");
-  golden::expect_close(loss, t.at("loss"), rtol, "loss");
-  golden::expect_close(batch.xyz.grad(), t.at("grad.input"), rtol, "grad.input");
-  golden::expect_model_matches(model, without_aliases(file, model), rtol, "grad.", "state_after.", {"input"});
+  golden::check_step(file, dtype, 1e-9, [&](const io::TensorFile& f, DType dt, const golden::Judge& judge) {
+    const auto& t = f.tensors;
+    const std::unique_ptr<mp::PointNetwork> model = make();
+    model->to(dt);
+    model->load_state(dgcnn::from_torch_state(golden::with_prefix(f, "state."), *model));  // strict
+    model->train();
+    mp::PointBatch batch;
+    batch.xyz = t.at("input").to(dt).set_requires_grad();
+    const Tensor out = model->forward(batch);
+    Tensor loss;
+    if (t.count("target")) {
+      CrossEntropyOptions o;
+      o.label_smoothing = mp::torch_label_smoothing(0.2, static_cast<int>(out.size(1)));
+      loss = cross_entropy(out, t.at("target"), o);
+    } else {
+      loss = sum(out * t.at("loss_weights").to(dt));
+    }
+    loss.backward();
+    golden::expect_close(out, t.at("output"), judge, "output");
+    golden::expect_close(loss, t.at("loss"), judge, "loss");
+    golden::expect_close(batch.xyz.grad(), t.at("grad.input"), judge, "grad.input");
+    golden::expect_model_matches(*model, without_aliases(f, *model), judge, "grad.", "state_after.", {"input"});
+  });
 }
 
 class DgcnnGolden : public ::testing::TestWithParam<DType> {};
@@ -101,19 +109,12 @@ class DgcnnGolden : public ::testing::TestWithParam<DType> {};
 }  // namespace
 
 TEST_P(DgcnnGolden, EdgeConvLayer) {
-  OneEdgeConv model;
-  check_step(model, "dgcnn_edgeconv.safetensors", GetParam());
+  check_step([] { return std::make_unique<OneEdgeConv>(); }, "dgcnn_edgeconv.safetensors", GetParam());
 }
 
-TEST_P(DgcnnGolden, Classifier) {
-  auto model = small_classifier();
-  check_step(*model, "dgcnn_classifier.safetensors", GetParam());
-}
+TEST_P(DgcnnGolden, Classifier) { check_step(small_classifier, "dgcnn_classifier.safetensors", GetParam()); }
 
-TEST_P(DgcnnGolden, Segmenter) {
-  auto model = small_segmenter();
-  check_step(*model, "dgcnn_segmenter.safetensors", GetParam());
-}
+TEST_P(DgcnnGolden, Segmenter) { check_step(small_segmenter, "dgcnn_segmenter.safetensors", GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(PyTorch, DgcnnGolden, ::testing::Values(DType::F32, DType::F64),
                          [](const auto& info) { return std::string(dtype_name(info.param)); });
@@ -154,7 +155,7 @@ TEST(DgcnnGoldenTrajectory, ThreeSgdStepsEndWhereTheReferenceEnds) {
     const Tensor loss = cross_entropy(model->forward(batch), t.at("target." + s), ce);
     loss.backward();
     sgd.step();
-    golden::expect_close(loss, t.at("loss." + s), 1e-10, "loss." + s);
+    golden::expect_close(loss, t.at("loss." + s), golden::Judge{1e-10}, "loss." + s);
   }
   const std::map<std::string, Tensor> after = dgcnn::from_torch_state(golden::with_prefix(file, "final."), *model);
   const std::map<std::string, Tensor> ours = model->state();
@@ -163,6 +164,6 @@ TEST(DgcnnGoldenTrajectory, ThreeSgdStepsEndWhereTheReferenceEnds) {
     if (v.dtype() == DType::I64)
       EXPECT_EQ(v.to_vector<int64_t>(), after.at(name).to_vector<int64_t>()) << name;
     else
-      golden::expect_close(v, after.at(name), 1e-10, "final." + name);
+      golden::expect_close(v, after.at(name), golden::Judge{1e-10}, "final." + name);
   }
 }

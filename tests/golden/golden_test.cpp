@@ -3,9 +3,8 @@
 // state_dict, the outputs, the loss, every gradient and the buffers after the
 // step. Here geograd rebuilds the same models from its nn modules, loads that
 // state under torch's names, runs one training step and must reproduce all of it:
-// in float32 within 1e-5 and in float64 within 1e-10, each relative to the
-// largest magnitude of the tensor compared (a max-norm relative error, so an
-// entry near zero is not held to a relative bound it cannot meet in float32).
+// in float64 within 1e-10 relative to the largest magnitude of the tensor
+// compared, in float32 within the bounds golden_util.h derives from float64.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -68,28 +67,27 @@ class Golden : public ::testing::TestWithParam<std::tuple<GoldenCase, DType>> {}
 
 TEST_P(Golden, MatchesPyTorch) {
   const auto& [c, dtype] = GetParam();
-  const double rtol = dtype == DType::F32 ? 1e-5 : 1e-10;
-  const io::TensorFile file = golden::read_golden(c.name + ".safetensors");
-  const auto& t = file.tensors;
+  golden::check_step(golden::read_golden(c.name + ".safetensors"), dtype, 1e-10,
+                     [&c = c](const io::TensorFile& file, DType dt, const golden::Judge& judge) {
+                       const auto& t = file.tensors;
+                       std::shared_ptr<nn::Layer> model = c.build();
+                       model->to(dt);
+                       model->load_state(golden::with_prefix(file, "state."));  // strict: names match torch's
+                       model->train();
 
-  std::shared_ptr<nn::Layer> model = c.build();
-  model->load_state(golden::with_prefix(file, "state."));  // strict: the architectures match name for name
-  model->to(dtype);
-  model->train();
+                       Tensor x = t.at("input").to(dt).set_requires_grad();
+                       CrossEntropyOptions loss_options;
+                       loss_options.label_smoothing = c.label_smoothing;
+                       if (c.class_weights) loss_options.weights = t.at("class_weights").to(dt);
+                       const Tensor out = (*model)(x);
+                       const Tensor loss = cross_entropy(out, t.at("target"), loss_options);
+                       loss.backward();
 
-  Tensor x = t.at("input").to(dtype).set_requires_grad();
-  CrossEntropyOptions loss_options;
-  loss_options.label_smoothing = c.label_smoothing;
-  if (c.class_weights) loss_options.weights = t.at("class_weights").to(dtype);
-  const Tensor out = (*model)(x);
-  const Tensor loss = cross_entropy(out, t.at("target"), loss_options);
-  loss.backward();
-
-  golden::expect_close(out, t.at("output"), rtol, "output");
-  golden::expect_close(loss, t.at("loss"), rtol, "loss");
-  golden::expect_close(x.grad(), t.at("grad.input"), rtol, "grad.input");
-
-  golden::expect_model_matches(*model, file, rtol, "grad.", "state_after.", {"input"});
+                       golden::expect_close(out, t.at("output"), judge, "output");
+                       golden::expect_close(loss, t.at("loss"), judge, "loss");
+                       golden::expect_close(x.grad(), t.at("grad.input"), judge, "grad.input");
+                       golden::expect_model_matches(*model, file, judge, "grad.", "state_after.", {"input"});
+                     });
 }
 
 INSTANTIATE_TEST_SUITE_P(PyTorch, Golden,

@@ -2,8 +2,8 @@
 // algorithms run in PyTorch (tests/golden/make_meshcnn_goldens.py, through
 // meshcnn_reference.py: dense union matrix, heapq, stale vertex-edge lists) on
 // real SHREC and human_seg meshes:
-//   conv: output and gradients, float64 within 1e-10 and float32 within 1e-5
-//         (relative to the largest magnitude of each tensor)
+//   conv: output and gradients, float64 within 1e-10 (relative to the largest
+//         magnitude of each tensor), float32 within golden_util.h's bounds
 //   pool: over three levels and back, in parity mode and float64: every level's
 //         neighbour table and edge array exactly, the occurrences exactly, the
 //         pooled and unpooled features and the input gradient within 1e-12.
@@ -20,6 +20,7 @@
 #include "geograd/mesh/meshcnn_prepare.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/reduce.h"
+#include "golden/golden_util.h"
 
 using namespace geograd;
 
@@ -99,16 +100,19 @@ TEST(MeshcnnGolden, MeshConvMatchesTorch) {
   ASSERT_TRUE(same_ints(gemm, g["gemm"])) << "our edge table differs from the reference's";
   const Shape w_shape{g["weight"].size(0), g["weight"].numel() / g["weight"].size(0)};  // (O, C, 1, 5) -> (O, 5C)
   for (DType dt : {DType::F64, DType::F32}) {
-    const double tol = dt == DType::F64 ? 1e-10 : 1e-5;
-    Tensor x = g["x"].to(dt).set_requires_grad();
-    Tensor w = g["weight"].to(dt).view_as_shape(w_shape).set_requires_grad();
-    Tensor b = g["bias"].to(dt).set_requires_grad();
-    Tensor out = mesh::mesh_conv(x, gemm, w, b);
-    out.backward(g["seed"].to(dt));
-    EXPECT_LT(max_relative_error(out, g["out"]), tol) << dtype_name(dt);
-    EXPECT_LT(max_relative_error(x.grad(), g["grad.x"]), tol) << dtype_name(dt);
-    EXPECT_LT(max_relative_error(w.grad(), g["grad.weight"]), tol) << dtype_name(dt);
-    EXPECT_LT(max_relative_error(b.grad(), g["grad.bias"]), tol) << dtype_name(dt);
+    SCOPED_TRACE(dtype_name(dt));
+    golden::check_step(g.file, dt, 1e-10, [&](const io::TensorFile& file, DType d, const golden::Judge& judge) {
+      const auto& t = file.tensors;
+      Tensor x = t.at("x").to(d).set_requires_grad();
+      Tensor w = t.at("weight").to(d).view_as_shape(w_shape).set_requires_grad();
+      Tensor b = t.at("bias").to(d).set_requires_grad();
+      Tensor out = mesh::mesh_conv(x, gemm, w, b);
+      out.backward(t.at("seed").to(d));
+      golden::expect_close(out, t.at("out"), judge, "out");
+      golden::expect_close(x.grad(), t.at("grad.x"), judge, "grad.x");
+      golden::expect_close(w.grad(), t.at("grad.weight"), judge, "grad.weight");
+      golden::expect_close(b.grad(), t.at("grad.bias"), judge, "grad.bias");
+    });
   }
 }
 

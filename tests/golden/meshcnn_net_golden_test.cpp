@@ -56,7 +56,7 @@ TEST_P(MeshcnnNetGolden, TrainingStepMatchesReference) {
   }
   // Our parity-mode features are the reference's input (computed in float32 by
   // both: they agree to float32 rounding).
-  golden::expect_close(Tensor::from_vector(features, x_ref.shape()), x_ref, 1e-6, "input features");
+  golden::expect_close(Tensor::from_vector(features, x_ref.shape()), x_ref, golden::Judge{1e-6}, "input features");
 
   auto net = models::meshcnn::make_network(config);
   net->to(DType::F64);
@@ -74,7 +74,7 @@ TEST_P(MeshcnnNetGolden, TrainingStepMatchesReference) {
   // (the reference in float32 against itself in float64: 1e-2 of their largest
   // magnitude), so only an implementation summing in PyTorch's exact order would
   // match there; in float64 they agree to better than 1e-12.
-  const double rtol = 1e-10;
+  const golden::Judge rtol{1e-10};
   golden::expect_close(logits, file.tensors.at("logits"), rtol, "logits");
   golden::expect_close(loss, file.tensors.at("loss"), rtol, "loss");
   golden::expect_model_matches(*net, file, rtol, "grad.", "buffer.");
