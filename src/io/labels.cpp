@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "geograd/io/atomic_file.h"
 #include "mesh_io_detail.h"
@@ -11,8 +12,7 @@ namespace geograd::io {
 
 using detail::fail;
 
-std::vector<int64_t> read_label_values(const std::string& path) {
-  const std::string bytes = detail::read_file_bytes(path);
+std::vector<int64_t> parse_label_values(std::string_view bytes, const std::string& name) {
   detail::LineReader lines(bytes);
   std::string_view line, tok;
   std::vector<int64_t> out;
@@ -20,7 +20,7 @@ std::vector<int64_t> read_label_values(const std::string& path) {
     while (detail::next_token(line, tok)) {
       double v = 0;
       if (!detail::parse_double(tok, v) || v != std::floor(v) || std::fabs(v) > 2e9) {
-        fail(path, "line ", lines.number(), ": '", tok, "' is not a whole-number label");
+        fail(name, "line ", lines.number(), ": '", tok, "' is not a whole-number label");
       }
       out.push_back(static_cast<int64_t>(v));
     }
@@ -28,20 +28,20 @@ std::vector<int64_t> read_label_values(const std::string& path) {
   return out;
 }
 
-std::vector<int32_t> read_eseg(const std::string& path, int32_t offset, int64_t num_classes) {
+std::vector<int32_t> parse_eseg(std::string_view bytes, const std::string& name, int32_t offset,
+                                int64_t num_classes) {
   std::vector<int32_t> out;
-  for (int64_t v : read_label_values(path)) {
+  for (int64_t v : parse_label_values(bytes, name)) {
     const int64_t label = v - offset;
     if (label < 0 || label >= num_classes) {
-      fail(path, "edge ", out.size(), ": label ", v, " is outside the ", num_classes, " classes starting at ", offset);
+      fail(name, "edge ", out.size(), ": label ", v, " is outside the ", num_classes, " classes starting at ", offset);
     }
     out.push_back(static_cast<int32_t>(label));
   }
   return out;
 }
 
-std::vector<float> read_seseg(const std::string& path, int64_t& columns) {
-  const std::string bytes = detail::read_file_bytes(path);
+std::vector<float> parse_seseg(std::string_view bytes, const std::string& name, int64_t& columns) {
   detail::LineReader lines(bytes);
   std::string_view line, tok;
   std::vector<float> out;
@@ -50,18 +50,30 @@ std::vector<float> read_seseg(const std::string& path, int64_t& columns) {
     int64_t n = 0;
     while (detail::next_token(line, tok)) {
       double v = 0;
-      if (!detail::parse_double(tok, v) || !std::isfinite(v)) {
-        fail(path, "line ", lines.number(), ": '", tok, "' is not a number");
+      if (!detail::parse_double(tok, v) || !(std::fabs(v) <= std::numeric_limits<float>::max())) {
+        fail(name, "line ", lines.number(), ": '", tok, "' is not a float32 number");
       }
       out.push_back(static_cast<float>(v));
       ++n;
     }
     if (n == 0) continue;
     if (columns < 0) columns = n;
-    if (n != columns) fail(path, "line ", lines.number(), ": ", n, " values, earlier lines have ", columns);
+    if (n != columns) fail(name, "line ", lines.number(), ": ", n, " values, earlier lines have ", columns);
   }
-  if (columns < 0) fail(path, "has no labels");
+  if (columns < 0) fail(name, "has no labels");
   return out;
+}
+
+std::vector<int64_t> read_label_values(const std::string& path) {
+  return parse_label_values(detail::read_file_bytes(path), path);
+}
+
+std::vector<int32_t> read_eseg(const std::string& path, int32_t offset, int64_t num_classes) {
+  return parse_eseg(detail::read_file_bytes(path), path, offset, num_classes);
+}
+
+std::vector<float> read_seseg(const std::string& path, int64_t& columns) {
+  return parse_seseg(detail::read_file_bytes(path), path, columns);
 }
 
 void write_eseg(std::ostream& out, const std::vector<int32_t>& labels, const std::vector<std::string>& label_names) {

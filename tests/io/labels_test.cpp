@@ -45,7 +45,8 @@ TEST(Labels, ReaderErrorsNameTheFileAndTheLine) {
       {"half.eseg", "1\n2.5\n", "line 2", "whole-number"},
       {"range.eseg", "1\n9\n", "edge 1: label 9", "4 classes starting at 1"},
       {"ragged.seseg", "0 1\n0 1 0\n", "line 2", "3 values, earlier lines have 2"},
-      {"nan.seseg", "0 1\nnan 0\n", "line 2", "not a number"},
+      {"nan.seseg", "0 1\nnan 0\n", "line 2", "not a float32 number"},
+      {"huge.seseg", "0 1\n1e39 0\n", "line 2", "'1e39' is not a float32 number"},  // was read as inf
       {"blank.seseg", "\n\n", "has no labels", ""},
   };
   for (const Case& c : cases) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace geograd::io {
@@ -18,6 +19,10 @@ std::vector<int64_t> read_label_values(const std::string& path);
 std::vector<int32_t> read_eseg(const std::string& path, int32_t offset, int64_t num_classes);
 // Soft labels as stored: E rows of `columns` fractions (E x columns, row-major).
 std::vector<float> read_seseg(const std::string& path, int64_t& columns);
+// The same from a file's bytes; `name` goes in the messages.
+std::vector<int64_t> parse_label_values(std::string_view bytes, const std::string& name);
+std::vector<int32_t> parse_eseg(std::string_view bytes, const std::string& name, int32_t offset, int64_t num_classes);
+std::vector<float> parse_seseg(std::string_view bytes, const std::string& name, int64_t& columns);
 
 // One line per edge: label_names[label] (the values as the training data wrote
 // them); to a path, atomically (io/atomic_file.h).
