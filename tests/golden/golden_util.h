@@ -46,8 +46,9 @@ inline std::map<std::string, Tensor> with_prefix(const io::TensorFile& f, const 
 
 constexpr double kEps32 = std::numeric_limits<float>::epsilon();
 constexpr double kEps64 = std::numeric_limits<double>::epsilon();
-// Room for the float32 and float64 errors' own spread around eps times the
-// condition (their ratio varies by a few times from tensor to tensor).
+// Room for the errors' own spread around eps times the condition: with a factor
+// of 1, the worst float32 tensor of these goldens used 1.0 of its bound (and the
+// median 0.1) in the release build on an AVX-512 EPYC.
 constexpr double kSafety = 4;
 
 // How a step's tensors are judged, under the names the file gives them: within
