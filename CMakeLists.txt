@@ -52,12 +52,13 @@ else()
 endif()
 # The register-tiled neighbour GEMMs: acc += a * b must become one fused multiply-add.
 set_source_files_properties(src/tensor/gemm_rows.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
-# src/recon/ is the only code that includes CGAL. It compiles as an object library of
-# its own so that CGAL::CGAL's compile flags (-frounding-math, its include paths)
-# reach those files and no others; geograd_core takes the objects and links CGAL's
-# libraries (GMP, MPFR) without its compile flags ($<LINK_ONLY:>).
-list(FILTER GEOGRAD_SOURCES EXCLUDE REGEX "/src/recon/")
-file(GLOB_RECURSE GEOGRAD_RECON_SOURCES CONFIGURE_DEPENDS src/recon/*.cpp)
+# src/recon/cgal/ is the only code that includes CGAL. It compiles as an object library
+# of its own so that CGAL::CGAL's compile flags (-frounding-math, its include paths)
+# reach those files and no others (not recon's own tensor ops); geograd_core takes the
+# objects and links CGAL's libraries (GMP, MPFR) without its compile flags
+# ($<LINK_ONLY:>). tests/scripts/check_layers.py refuses a CGAL include elsewhere.
+list(FILTER GEOGRAD_SOURCES EXCLUDE REGEX "/src/recon/cgal/")
+file(GLOB_RECURSE GEOGRAD_RECON_SOURCES CONFIGURE_DEPENDS src/recon/cgal/*.cpp)
 add_library(geograd_recon OBJECT ${GEOGRAD_RECON_SOURCES})
 set_target_properties(geograd_recon PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(geograd_recon PRIVATE include)

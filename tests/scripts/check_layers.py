@@ -2,7 +2,8 @@
 """Checks the layer rule of README.md's Layout section: each folder of the library
 (include/geograd/<layer>/, src/<layer>/) includes only its own headers and those of
 the layers listed below it there. apps/, tests/, bench/ and examples/ sit above
-every layer. Reads `#include "geograd/..."` and relative includes ("../ops/x.h");
+every layer. CGAL's headers (<CGAL/...>, but for the macros of version.h) are included in src/recon/cgal/ alone, the
+files compiled with CGAL's flags (see CMakeLists.txt). Reads `#include "geograd/..."` and relative includes ("../ops/x.h");
 prints file:line and the offending arrow for each include pointing up the order.
 
   python3 tests/scripts/check_layers.py [ROOT]   (default: this checkout)
@@ -15,6 +16,8 @@ import sys
 
 ABOVE_ALL = ("apps", "tests", "bench", "examples")
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
+CGAL_INCLUDE_RE = re.compile(r'^\s*#\s*include\s*<CGAL/(?!version\.h>)')  # version.h: macros only
+CGAL_FOLDER = ("src", "recon", "cgal")
 SOURCE_SUFFIXES = (".h", ".hpp", ".cpp", ".def")
 
 
@@ -68,6 +71,8 @@ def violations(root):
                 found.append("%s: folder '%s' is not a layer of README.md's Layout" % (rel, folder))
                 continue
             for n, line in enumerate(source.read_text().splitlines(), 1):
+                if CGAL_INCLUDE_RE.match(line) and rel.parts[:3] != CGAL_FOLDER:
+                    found.append("%s:%d: includes CGAL outside %s/" % (rel, n, "/".join(CGAL_FOLDER)))
                 m = INCLUDE_RE.match(line)
                 target = m and target_of(m.group(1), source, root)
                 if not target:
@@ -86,7 +91,8 @@ def main():
     for v in found:
         print(v)
     if found:
-        print("check_layers.py: %d include(s) break the layer rule of README.md (section Layout)" % len(found),
+        print("check_layers.py: %d include(s) break the layer rule of README.md (section Layout)"
+              " or the CGAL rule" % len(found),
               file=sys.stderr)
         return 1
     return 0
