@@ -1,5 +1,5 @@
-// Finite-difference gradcheck for every registered op (the ops.def of ops/, mesh/
-// and points/). A registered op without a case here fails RegistryIsCovered, so no
+// Finite-difference gradcheck for every registered op (the ops.def of ops/, mesh/,
+// points/ and recon/). A registered op without a case here fails RegistryIsCovered, so no
 // op slips in untested.
 // Composites are checked too, since a composite is only as right as its parts.
 #include <gtest/gtest.h>
@@ -28,6 +28,7 @@ constexpr const char* registered_op_names[] = {
 #include "geograd/ops/ops.def"
 #include "geograd/mesh/ops.def"
 #include "geograd/points/ops.def"
+#include "geograd/recon/ops.def"
 #undef GEOGRAD_OP
 };
 constexpr size_t num_registered_ops = std::size(registered_op_names);
