@@ -1,6 +1,7 @@
 #pragma once
 // Every differentiable op and composite, in one include.
 #include "geograd/ops/activation.h"
+#include "geograd/ops/backward_clip.h"
 #include "geograd/ops/dropout.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/ops/index.h"
