@@ -1,0 +1,365 @@
+// One chart's differentiable remesh (see recon/chart_remesh.h): resample, optimise,
+// extract.
+#include "geograd/recon/chart_remesh.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "geograd/autograd/grad_mode.h"
+#include "geograd/core/error.h"
+#include "geograd/core/random.h"
+#include "geograd/ops/ops.h"
+#include "geograd/optim/adam.h"
+#include "geograd/recon/inclusion_score.h"
+#include "geograd/recon/regular_triangulation.h"
+
+namespace geograd::recon {
+namespace {
+
+constexpr double kSharpness = 10;       // per edge length
+constexpr double kRepulsionRange = 0.8; // edge lengths
+constexpr double kLearningRate = 0.01;  // edge lengths per step
+constexpr double kMaxWeight = 0.5;      // squared edge lengths: a weight cannot hide a neighbour
+constexpr double kEquilateral2 = 0.8660254037844386;  // twice the area of the unit equilateral triangle
+
+double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
+
+double polygon_area(const std::vector<double>& uv, int64_t b) {
+  double a = 0;
+  for (int64_t i = 0; i < b; ++i) {
+    const int64_t j = (i + 1) % b;
+    a += cross2(uv[2 * i], uv[2 * i + 1], uv[2 * j], uv[2 * j + 1]);
+  }
+  return a / 2;
+}
+
+bool inside_polygon(const std::vector<double>& poly, double x, double y) {
+  const int64_t b = static_cast<int64_t>(poly.size() / 2);
+  bool in = false;
+  for (int64_t i = 0, j = b - 1; i < b; j = i++) {
+    const double xi = poly[2 * i], yi = poly[2 * i + 1], xj = poly[2 * j], yj = poly[2 * j + 1];
+    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
+  }
+  return in;
+}
+
+// Distance from (x, y) to segment (a, b), and the signed distance along its inward
+// (left, for a counter-clockwise polygon) normal.
+double segment_distance(double x, double y, double ax, double ay, double bx, double by) {
+  const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
+  const double t = len2 > 0 ? std::clamp(((x - ax) * dx + (y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+  return std::hypot(x - ax - t * dx, y - ay - t * dy);
+}
+
+// The chart's UV mesh as per-face affine maps uv -> xyz, and a point's face.
+struct Lifting {
+  std::vector<std::array<double, 9>> map;  // per face: column u (3), column v (3), offset (3)
+  std::vector<double> scale;               // per face: sqrt(3-D area / UV area)
+  std::vector<double> uv;
+  std::vector<int32_t> faces;
+
+  explicit Lifting(const ChartDomain& d) : uv(d.uv), faces(d.faces) {
+    const size_t f = faces.size() / 3;
+    map.resize(f);
+    scale.resize(f);
+    for (size_t t = 0; t < f; ++t) {
+      const int32_t a = faces[3 * t], b = faces[3 * t + 1], c = faces[3 * t + 2];
+      const double e1u = uv[2 * b] - uv[2 * a], e1v = uv[2 * b + 1] - uv[2 * a + 1];
+      const double e2u = uv[2 * c] - uv[2 * a], e2v = uv[2 * c + 1] - uv[2 * a + 1];
+      const double det = cross2(e1u, e1v, e2u, e2v);
+      GEOGRAD_CHECK(det > 0, "remesh_chart: UV face ", t, " is flipped or degenerate (signed area ", det / 2, ")");
+      std::array<double, 9>& m = map[t];
+      double area3 = 0;
+      std::array<double, 3> e1{}, e2{};
+      for (int k = 0; k < 3; ++k) {
+        e1[k] = d.xyz[3 * b + k] - d.xyz[3 * a + k], e2[k] = d.xyz[3 * c + k] - d.xyz[3 * a + k];
+        // [e1 e2] M^-1 with M = [[e1u e2u] [e1v e2v]]
+        m[k] = (e1[k] * e2v - e2[k] * e1v) / det;
+        m[3 + k] = (e2[k] * e1u - e1[k] * e2u) / det;
+        m[6 + k] = d.xyz[3 * a + k] - m[k] * uv[2 * a] - m[3 + k] * uv[2 * a + 1];
+      }
+      const double cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
+                   cz = e1[0] * e2[1] - e1[1] * e2[0];
+      area3 = std::sqrt(cx * cx + cy * cy + cz * cz);
+      scale[t] = std::sqrt(area3 / det);
+    }
+  }
+
+  // The face containing (x, y), or the one whose centroid is nearest.
+  int32_t locate(double x, double y) const {
+    int32_t best = 0;
+    double best_d = INFINITY;
+    for (size_t t = 0; t < faces.size() / 3; ++t) {
+      const int32_t a = faces[3 * t], b = faces[3 * t + 1], c = faces[3 * t + 2];
+      const double ua = uv[2 * a], va = uv[2 * a + 1], ub = uv[2 * b], vb = uv[2 * b + 1], uc = uv[2 * c],
+                   vc = uv[2 * c + 1];
+      const double w0 = cross2(ub - x, vb - y, uc - x, vc - y), w1 = cross2(uc - x, vc - y, ua - x, va - y),
+                   w2 = cross2(ua - x, va - y, ub - x, vb - y);
+      if (w0 >= 0 && w1 >= 0 && w2 >= 0) return static_cast<int32_t>(t);
+      const double d = std::hypot((ua + ub + uc) / 3 - x, (va + vb + vc) / 3 - y);
+      if (d < best_d) best_d = d, best = static_cast<int32_t>(t);
+    }
+    return best;
+  }
+};
+
+// Interior samples by dart throwing: at least 0.78 local edge lengths apart (the
+// density of an equilateral mesh of unit edges, for random sequential packing) and
+// 0.6 from the boundary.
+std::vector<double> seed_interior(const std::vector<double>& poly, const Lifting& lift, uint64_t seed) {
+  const int64_t b = static_cast<int64_t>(poly.size() / 2);
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (int64_t i = 0; i < b; ++i) {
+    x0 = std::min(x0, poly[2 * i]), x1 = std::max(x1, poly[2 * i]);
+    y0 = std::min(y0, poly[2 * i + 1]), y1 = std::max(y1, poly[2 * i + 1]);
+  }
+  Rng rng(seed);
+  std::vector<double> pts;
+  const int64_t attempts = static_cast<int64_t>(60 * (x1 - x0 + 1) * (y1 - y0 + 1)) + 100;
+  // Uniform grid of cell 0.5 for the neighbour test.
+  const double cell = 0.5;
+  const int64_t gx = static_cast<int64_t>((x1 - x0) / cell) + 1, gy = static_cast<int64_t>((y1 - y0) / cell) + 1;
+  std::vector<std::vector<int32_t>> grid(static_cast<size_t>(gx * gy));
+  for (int64_t a = 0; a < attempts; ++a) {
+    const double x = rng.uniform(x0, x1), y = rng.uniform(y0, y1);
+    if (!inside_polygon(poly, x, y)) continue;
+    const double r = 0.78 / lift.scale[lift.locate(x, y)];
+    bool ok = true;
+    for (int64_t i = 0; i < b && ok; ++i) {
+      const int64_t j = (i + 1) % b;
+      ok = segment_distance(x, y, poly[2 * i], poly[2 * i + 1], poly[2 * j], poly[2 * j + 1]) >= 0.6;
+    }
+    const int64_t cx = static_cast<int64_t>((x - x0) / cell), cy = static_cast<int64_t>((y - y0) / cell);
+    const int64_t reach = static_cast<int64_t>(std::ceil(r / cell));
+    for (int64_t qy = std::max<int64_t>(0, cy - reach); ok && qy <= std::min(gy - 1, cy + reach); ++qy)
+      for (int64_t qx = std::max<int64_t>(0, cx - reach); ok && qx <= std::min(gx - 1, cx + reach); ++qx)
+        for (int32_t p : grid[qy * gx + qx])
+          if (std::hypot(pts[2 * p] - x, pts[2 * p + 1] - y) < r) { ok = false; break; }
+    if (!ok) continue;
+    grid[cy * gx + cx].push_back(static_cast<int32_t>(pts.size() / 2));
+    pts.push_back(x), pts.push_back(y);
+  }
+  return pts;
+}
+
+// What the optimisation needs refreshed every few steps: candidates, faces, and the
+// nearest boundary edge of each interior point.
+struct Frame {
+  InclusionCandidates candidates;
+  Tensor idx_i, idx_j, idx_k;      // int32 (n T): the candidate triangles' vertices
+  Tensor map_u, map_v, map_offset; // (n, 3): each point's face map
+  Tensor edge_a, edge_normal;      // (m_interior, 2): nearest boundary edge's start and inward normal
+};
+
+Frame make_frame(const std::vector<double>& p, const std::vector<double>& w, int64_t b, const Lifting& lift,
+                 const std::vector<double>& poly) {
+  const int64_t n = static_cast<int64_t>(w.size());
+  Frame f;
+  InclusionOptions o;
+  o.neighbours = 24, o.candidates = 96;
+  f.candidates = inclusion_candidates(Tensor::from_vector(p, Shape{n, 2}), Tensor::from_vector(w, Shape{n}), o);
+  const int64_t K = f.candidates.neighbours.size(1), T = f.candidates.pairs.size(1);
+  const int32_t *nb = f.candidates.neighbours.data<int32_t>(), *pq = f.candidates.pairs.data<int32_t>();
+  std::vector<int32_t> ii(n * T), jj(n * T), kk(n * T);
+  for (int64_t i = 0; i < n; ++i)
+    for (int64_t t = 0; t < T; ++t) {
+      const int64_t q = i * T + t;
+      ii[q] = static_cast<int32_t>(i);
+      jj[q] = pq[2 * q] < 0 ? ii[q] : nb[i * K + pq[2 * q]];
+      kk[q] = pq[2 * q] < 0 ? ii[q] : nb[i * K + pq[2 * q + 1]];
+    }
+  f.idx_i = Tensor::from_vector(ii, Shape{n * T});
+  f.idx_j = Tensor::from_vector(jj, Shape{n * T});
+  f.idx_k = Tensor::from_vector(kk, Shape{n * T});
+  std::vector<double> mu(3 * n), mv(3 * n), mo(3 * n);
+  for (int64_t i = 0; i < n; ++i) {
+    const auto& m = lift.map[lift.locate(p[2 * i], p[2 * i + 1])];
+    for (int k = 0; k < 3; ++k) mu[3 * i + k] = m[k], mv[3 * i + k] = m[3 + k], mo[3 * i + k] = m[6 + k];
+  }
+  f.map_u = Tensor::from_vector(mu, Shape{n, 3});
+  f.map_v = Tensor::from_vector(mv, Shape{n, 3});
+  f.map_offset = Tensor::from_vector(mo, Shape{n, 3});
+  std::vector<double> ea, en;
+  for (int64_t i = b; i < n; ++i) {
+    int64_t best = 0;
+    double best_d = INFINITY;
+    for (int64_t e = 0; e < b; ++e) {
+      const int64_t e1 = (e + 1) % b;
+      const double d = segment_distance(p[2 * i], p[2 * i + 1], poly[2 * e], poly[2 * e + 1], poly[2 * e1],
+                                        poly[2 * e1 + 1]);
+      if (d < best_d) best_d = d, best = e;
+    }
+    const int64_t e1 = (best + 1) % b;
+    const double dx = poly[2 * e1] - poly[2 * best], dy = poly[2 * e1 + 1] - poly[2 * best + 1];
+    const double len = std::max(std::hypot(dx, dy), 1e-12);
+    ea.push_back(poly[2 * best]), ea.push_back(poly[2 * best + 1]);
+    en.push_back(-dy / len), en.push_back(dx / len);
+  }
+  f.edge_a = Tensor::from_vector(ea, Shape{n - b, 2});
+  f.edge_normal = Tensor::from_vector(en, Shape{n - b, 2});
+  return f;
+}
+
+Tensor column(const Tensor& x, int64_t c) { return slice(x, 1, c, c + 1); }
+
+Tensor dot3(const Tensor& a, const Tensor& b) { return sum(a * b, {1}); }
+
+// The method's losses on the lifted soft triangles (lengths in target edges):
+// area against the unit equilateral triangle's, angles against 60 degrees (through
+// | |cos| - 1/2 |), each weighted by the score; and the repulsion of interior points
+// from their nearest boundary edge.
+Tensor chart_loss(const Tensor& points, const Tensor& weights, const Frame& f, int64_t b) {
+  InclusionOptions o;
+  o.sharpness = kSharpness;
+  const Tensor s = reshape(inclusion_score(points, clamp(abs(weights), 0, kMaxWeight), f.candidates, o), {-1});
+  const Tensor xyz = f.map_u * column(points, 0) + f.map_v * column(points, 1) + f.map_offset;
+  const Tensor A = index_select(xyz, 0, f.idx_i), B = index_select(xyz, 0, f.idx_j), C = index_select(xyz, 0, f.idx_k);
+  const Tensor ab = B - A, ac = C - A, bc = C - B;
+  const Tensor cx = column(ab, 1) * column(ac, 2) - column(ab, 2) * column(ac, 1);
+  const Tensor cy = column(ab, 2) * column(ac, 0) - column(ab, 0) * column(ac, 2);
+  const Tensor cz = column(ab, 0) * column(ac, 1) - column(ab, 1) * column(ac, 0);
+  const Tensor area2 = reshape(sqrt(cx * cx + cy * cy + cz * cz + 1e-12), {-1});
+  const Tensor lab = sqrt(dot3(ab, ab) + 1e-12), lac = sqrt(dot3(ac, ac) + 1e-12), lbc = sqrt(dot3(bc, bc) + 1e-12);
+  auto off60 = [](const Tensor& cosine) { return abs(abs(cosine) - 0.5); };
+  const Tensor angle = off60(dot3(ab, ac) / (lab * lac)) + off60(-dot3(ab, bc) / (lab * lbc)) +
+                       off60(dot3(ac, bc) / (lac * lbc));
+  const Tensor norm = sum(s) + 1e-9;
+  const Tensor area_loss = sum(s * square(area2 - kEquilateral2)) / norm;
+  const Tensor angle_loss = sum(s * angle) / norm;
+  Tensor total = area_loss + angle_loss;
+  if (points.size(0) > b) {
+    const Tensor interior = slice(points, 0, b, points.size(0));
+    const Tensor d = sum((interior - f.edge_a) * f.edge_normal, {1});
+    total = total + 10.0 * mean(exp(kRepulsionRange - clamp_max(d, kRepulsionRange)) - 1.0);
+  }
+  return total;
+}
+
+std::vector<int32_t> inside_faces(const std::vector<int32_t>& tris, const std::vector<double>& p,
+                                  const std::vector<double>& poly) {
+  std::vector<int32_t> out;
+  for (size_t t = 0; t + 2 < tris.size(); t += 3) {
+    const double x = (p[2 * tris[t]] + p[2 * tris[t + 1]] + p[2 * tris[t + 2]]) / 3;
+    const double y = (p[2 * tris[t] + 1] + p[2 * tris[t + 1] + 1] + p[2 * tris[t + 2] + 1]) / 3;
+    if (inside_polygon(poly, x, y)) out.insert(out.end(), tris.begin() + t, tris.begin() + t + 3);
+  }
+  return out;
+}
+
+std::vector<double> values(const Tensor& t) {
+  const Tensor d = t.to(DType::F64);
+  return std::vector<double>(d.data<double>(), d.data<double>() + d.numel());
+}
+
+}  // namespace
+
+std::string check_tiling(const std::vector<double>& uv, int64_t b, const std::vector<int32_t>& faces) {
+  std::map<std::pair<int32_t, int32_t>, int> directed;
+  double area = 0;
+  for (size_t t = 0; t + 2 < faces.size(); t += 3) {
+    const int32_t a = faces[t], c = faces[t + 2], m = faces[t + 1];
+    const double twice = cross2(uv[2 * m] - uv[2 * a], uv[2 * m + 1] - uv[2 * a + 1], uv[2 * c] - uv[2 * a],
+                                uv[2 * c + 1] - uv[2 * a + 1]);
+    if (!(twice > 0)) return "face " + std::to_string(t / 3) + " is flipped or degenerate";
+    area += twice / 2;
+    for (int k = 0; k < 3; ++k)
+      if (++directed[{faces[t + k], faces[t + (k + 1) % 3]}] > 1)
+        return "edge " + std::to_string(faces[t + k]) + "-" + std::to_string(faces[t + (k + 1) % 3]) +
+               " is used twice in one direction";
+  }
+  for (const auto& [e, count] : directed) {
+    const bool on_polygon = e.first < b && e.second < b && (e.first + 1) % b == e.second;
+    const bool reverse_polygon = e.first < b && e.second < b && (e.second + 1) % b == e.first;
+    const bool twin = directed.count({e.second, e.first}) > 0;
+    if (reverse_polygon) return "boundary edge " + std::to_string(e.second) + "-" + std::to_string(e.first) + " is reversed";
+    if (!on_polygon && !twin) return "edge " + std::to_string(e.first) + "-" + std::to_string(e.second) + " is a hole's side";
+  }
+  for (int64_t i = 0; i < b; ++i)
+    if (!directed.count({static_cast<int32_t>(i), static_cast<int32_t>((i + 1) % b)}))
+      return "boundary edge " + std::to_string(i) + "-" + std::to_string((i + 1) % b) + " is missing";
+  const double expected = polygon_area(uv, b);
+  if (std::abs(area - expected) > 1e-9 * std::max(1.0, expected))
+    return "faces cover " + std::to_string(area) + " of the chart's area " + std::to_string(expected);
+  return "";
+}
+
+ChartRemeshResult remesh_chart(const ChartDomain& domain, const ChartRemeshOptions& options) {
+  const double L = options.target_edge;
+  GEOGRAD_CHECK(L > 0 && std::isfinite(L), "remesh_chart: target edge length ", L, " must be positive");
+  const int64_t b = static_cast<int64_t>(domain.boundary_uv.size() / 2);
+  GEOGRAD_CHECK(b >= 3 && domain.boundary_xyz.size() == 3 * static_cast<size_t>(b),
+                "remesh_chart: the boundary has ", b, " samples; a chart needs 3");
+  ChartDomain d = domain;  // in target edge lengths from here on
+  for (auto* v : {&d.uv, &d.xyz, &d.boundary_uv, &d.boundary_xyz})
+    for (double& x : *v) x /= L;
+  const double area = polygon_area(d.boundary_uv, b);
+  GEOGRAD_CHECK(area > 0, "remesh_chart: the boundary is not counter-clockwise in UV (signed area ", area * L * L, ")");
+  const Lifting lift(d);
+
+  // Points: the boundary (frozen), then the interior samples; weights 0.1 +- 0.05.
+  std::vector<double> interior = seed_interior(d.boundary_uv, lift, options.seed);
+  const int64_t n = b + static_cast<int64_t>(interior.size() / 2);
+  GEOGRAD_CHECK(n >= 3, "remesh_chart: the chart is too small for its target edge length");
+  std::vector<double> p0 = d.boundary_uv;
+  p0.insert(p0.end(), interior.begin(), interior.end());
+  Rng rng(options.seed ^ 0x5eedu);
+  std::vector<double> w0(static_cast<size_t>(n));
+  for (double& w : w0) w = 0.1 + 0.05 * rng.uniform(-1, 1);
+
+  Tensor boundary = Tensor::from_vector(d.boundary_uv, Shape{b, 2});
+  Tensor moving = Tensor::from_vector(interior, Shape{n - b, 2});
+  Tensor weights = Tensor::from_vector(w0, Shape{n});
+  moving.set_requires_grad(), weights.set_requires_grad();
+  optim::AdamOptions adam_options;
+  adam_options.lr = kLearningRate;
+  optim::Adam adam({moving, weights}, adam_options);
+  ChartRemeshResult result;
+  Frame frame;
+  for (int step = 0; step < std::max(options.steps, 0) + 1; ++step) {
+    const Tensor points = n > b ? concat({boundary, moving}, 0) : boundary;
+    if (step % std::max(options.refresh, 1) == 0) frame = make_frame(values(points), values(weights), b, lift, d.boundary_uv);
+    if (step == options.steps) break;
+    adam.zero_grad();
+    const Tensor loss = chart_loss(points, weights, frame, b);
+    if (step == 0) result.initial_loss = loss.item();
+    result.final_loss = loss.item();
+    loss.backward();
+    adam.step();
+  }
+
+  // Extraction: the soft triangles inside the chart, else the exact regular triangulation.
+  const std::vector<double> p = values(n > b ? concat({boundary, moving}, 0) : boundary);
+  std::vector<double> w = values(weights);
+  for (double& x : w) x = std::min(std::abs(x), kMaxWeight);
+  std::vector<int32_t> faces;
+  {
+    NoGradGuard no_grad;
+    const Tensor pt = Tensor::from_vector(p, Shape{n, 2}), wt = Tensor::from_vector(w, Shape{n});
+    InclusionOptions o;
+    o.neighbours = 24, o.candidates = 96, o.sharpness = kSharpness;
+    const InclusionCandidates c = inclusion_candidates(pt, wt, o);
+    faces = inside_faces(soft_triangles(pt, inclusion_score(pt, wt, c, o), c).triangles, p, d.boundary_uv);
+  }
+  if (!check_tiling(p, b, faces).empty()) {
+    result.exact_fallback = true;
+    faces = inside_faces(regular_triangulation(p, w).triangles, p, d.boundary_uv);
+    const std::string problem = check_tiling(p, b, faces);
+    GEOGRAD_CHECK(problem.empty(), "remesh_chart: no triangulation tiles the chart (", problem, ")");
+  }
+  result.faces = faces;
+  result.uv.resize(2 * n);
+  result.xyz.resize(3 * n);
+  for (int64_t i = 0; i < n; ++i) {
+    result.uv[2 * i] = p[2 * i] * L, result.uv[2 * i + 1] = p[2 * i + 1] * L;
+    const auto& m = lift.map[lift.locate(p[2 * i], p[2 * i + 1])];
+    for (int k = 0; k < 3; ++k)
+      result.xyz[3 * i + k] = i < b ? domain.boundary_xyz[3 * i + k]
+                                    : (m[k] * p[2 * i] + m[3 + k] * p[2 * i + 1] + m[6 + k]) * L;
+  }
+  return result;
+}
+
+}  // namespace geograd::recon
