@@ -15,6 +15,7 @@
 #include "geograd/optim/adam.h"
 #include "geograd/recon/inclusion_score.h"
 #include "geograd/recon/regular_triangulation.h"
+#include "geograd/recon/triangle_shape.h"
 
 namespace geograd::recon {
 namespace {
@@ -149,7 +150,7 @@ std::vector<double> seed_interior(const std::vector<double>& poly, const Lifting
 // nearest boundary edge of each interior point.
 struct Frame {
   InclusionCandidates candidates;
-  Tensor idx_i, idx_j, idx_k;      // int32 (n T): the candidate triangles' vertices
+  Tensor corners;                  // int32 (n T, 3): the candidate triangles' vertices
   Tensor map_u, map_v, map_offset; // (n, 3): each point's face map
   Tensor edge_a, edge_normal;      // (m_interior, 2): nearest boundary edge's start and inward normal
 };
@@ -163,17 +164,15 @@ Frame make_frame(const std::vector<double>& p, const std::vector<double>& w, int
   f.candidates = inclusion_candidates(Tensor::from_vector(p, Shape{n, 2}), Tensor::from_vector(w, Shape{n}), o);
   const int64_t K = f.candidates.neighbours.size(1), T = f.candidates.pairs.size(1);
   const int32_t *nb = f.candidates.neighbours.data<int32_t>(), *pq = f.candidates.pairs.data<int32_t>();
-  std::vector<int32_t> ii(n * T), jj(n * T), kk(n * T);
+  std::vector<int32_t> corners(3 * n * T);
   for (int64_t i = 0; i < n; ++i)
     for (int64_t t = 0; t < T; ++t) {
       const int64_t q = i * T + t;
-      ii[q] = static_cast<int32_t>(i);
-      jj[q] = pq[2 * q] < 0 ? ii[q] : nb[i * K + pq[2 * q]];
-      kk[q] = pq[2 * q] < 0 ? ii[q] : nb[i * K + pq[2 * q + 1]];
+      corners[3 * q] = static_cast<int32_t>(i);  // no candidate (-1): the point three times, score 0
+      corners[3 * q + 1] = pq[2 * q] < 0 ? corners[3 * q] : nb[i * K + pq[2 * q]];
+      corners[3 * q + 2] = pq[2 * q] < 0 ? corners[3 * q] : nb[i * K + pq[2 * q + 1]];
     }
-  f.idx_i = Tensor::from_vector(ii, Shape{n * T});
-  f.idx_j = Tensor::from_vector(jj, Shape{n * T});
-  f.idx_k = Tensor::from_vector(kk, Shape{n * T});
+  f.corners = Tensor::from_vector(corners, Shape{n * T, 3});
   std::vector<double> mu(3 * n), mv(3 * n), mo(3 * n);
   for (int64_t i = 0; i < n; ++i) {
     const auto& m = lift.map[lift.locate(p[2 * i], p[2 * i + 1])];
@@ -205,8 +204,6 @@ Frame make_frame(const std::vector<double>& p, const std::vector<double>& w, int
 
 Tensor column(const Tensor& x, int64_t c) { return slice(x, 1, c, c + 1); }
 
-Tensor dot3(const Tensor& a, const Tensor& b) { return sum(a * b, {1}); }
-
 // The method's losses on the lifted soft triangles (lengths in target edges):
 // area against the unit equilateral triangle's, angles against 60 degrees (through
 // | |cos| - 1/2 |), each weighted by the score; and the repulsion of interior points
@@ -216,16 +213,9 @@ Tensor chart_loss(const Tensor& points, const Tensor& weights, const Frame& f, i
   o.sharpness = kSharpness;
   const Tensor s = reshape(inclusion_score(points, clamp(abs(weights), 0, kMaxWeight), f.candidates, o), {-1});
   const Tensor xyz = f.map_u * column(points, 0) + f.map_v * column(points, 1) + f.map_offset;
-  const Tensor A = index_select(xyz, 0, f.idx_i), B = index_select(xyz, 0, f.idx_j), C = index_select(xyz, 0, f.idx_k);
-  const Tensor ab = B - A, ac = C - A, bc = C - B;
-  const Tensor cx = column(ab, 1) * column(ac, 2) - column(ab, 2) * column(ac, 1);
-  const Tensor cy = column(ab, 2) * column(ac, 0) - column(ab, 0) * column(ac, 2);
-  const Tensor cz = column(ab, 0) * column(ac, 1) - column(ab, 1) * column(ac, 0);
-  const Tensor area2 = reshape(sqrt(cx * cx + cy * cy + cz * cz + 1e-12), {-1});
-  const Tensor lab = sqrt(dot3(ab, ab) + 1e-12), lac = sqrt(dot3(ac, ac) + 1e-12), lbc = sqrt(dot3(bc, bc) + 1e-12);
-  auto off60 = [](const Tensor& cosine) { return abs(abs(cosine) - 0.5); };
-  const Tensor angle = off60(dot3(ab, ac) / (lab * lac)) + off60(-dot3(ab, bc) / (lab * lbc)) +
-                       off60(dot3(ac, bc) / (lac * lbc));
+  const Tensor shape = triangle_shape(xyz, f.corners);
+  const Tensor area2 = reshape(column(shape, 0), {-1});
+  const Tensor angle = sum(abs(abs(slice(shape, 1, 1, 4)) - 0.5), {1});
   const Tensor norm = sum(s) + 1e-9;
   const Tensor area_loss = sum(s * square(area2 - kEquilateral2)) / norm;
   const Tensor angle_loss = sum(s * angle) / norm;

@@ -17,6 +17,7 @@
 #include "geograd/points/edge_conv.h"
 #include "geograd/points/interpolate.h"
 #include "geograd/recon/inclusion_score.h"
+#include "geograd/recon/triangle_shape.h"
 #include "ops/gradcheck_cases.h"
 
 using namespace geograd;

@@ -1,12 +1,14 @@
 // Gradcheck cases of recon's ops: the three stages of the soft regular triangulation
-// (on random inputs, and on real neighbourhoods through the whole chain) and the
-// backward clip they are chained with (with a bound it never reaches).
+// (on random inputs, and on real neighbourhoods through the whole chain), the
+// triangle shapes the remesher's losses read, and the backward clip the stages are
+// chained with (with a bound it never reaches).
 #include <cmath>
 
 #include "geograd/core/random.h"
 #include "geograd/ops/backward_clip.h"
 #include "geograd/ops/elementwise.h"
 #include "geograd/recon/inclusion_score.h"
+#include "geograd/recon/triangle_shape.h"
 #include "ops/op_case.h"
 
 namespace geograd::testing {
@@ -77,6 +79,11 @@ void add_recon_cases(std::vector<GradCase>& v) {
         return recon::inclusion_score(in[0], in[1], grid_candidates(o), o);
       },
       true));
+  v.push_back(op_case(
+      "triangle_shape", "triangle_shape_shared_corners", [] { return Inputs{rand_input({5, 3})}; },
+      [](const Inputs& in) {
+        return recon::triangle_shape(in[0], ints({0, 1, 2, 2, 1, 3, 0, 3, 4, 4, 2, 0}, {4, 3}));
+      }));
   v.push_back(op_case(
       "clip_backward_norm", "clip_backward_norm_unreached", [] { return Inputs{rand_input({3, 4})}; },
       [](const Inputs& in) { return clip_backward_norm(in[0] * in[0], 1e9); }));
