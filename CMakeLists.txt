@@ -64,6 +64,9 @@ set_target_properties(geograd_recon PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(geograd_recon PRIVATE include)
 target_compile_features(geograd_recon PRIVATE cxx_std_17)
 target_link_libraries(geograd_recon PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX CGAL::CGAL)
+# CGAL's Eigen-backed solvers (LSCM's sparse solve, jet fitting's SVD), as its
+# CGAL::Eigen3_support target would define it; Eigen itself is linked above.
+target_compile_definitions(geograd_recon PRIVATE CGAL_EIGEN3_ENABLED)
 target_compile_options(geograd_recon PRIVATE ${GEOGRAD_PUBLIC_FLAGS} ${GEOGRAD_WARNINGS})
 
 add_library(geograd_core STATIC ${GEOGRAD_SOURCES} $<TARGET_OBJECTS:geograd_recon>)

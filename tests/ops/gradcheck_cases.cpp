@@ -32,6 +32,7 @@ const std::vector<GradCase>& op_cases() {
     add_edge_conv_cases(v);
     add_points_cases(v);
     add_fused_linear_norm_cases(v);
+    add_lift_cases(v);
     return v;
   }();
   return cases;

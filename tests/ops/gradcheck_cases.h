@@ -35,5 +35,6 @@ void add_mesh_cases(std::vector<GradCase>& out);  // tests/ops/mesh_cases.cpp
 void add_edge_conv_cases(std::vector<GradCase>& out);  // tests/ops/edge_conv_cases.cpp
 void add_points_cases(std::vector<GradCase>& out);  // tests/ops/points_cases.cpp
 void add_fused_linear_norm_cases(std::vector<GradCase>& out);  // tests/ops/fused_linear_norm_cases.cpp
+void add_lift_cases(std::vector<GradCase>& out);  // tests/ops/lift_cases.cpp
 
 }  // namespace geograd::testing
