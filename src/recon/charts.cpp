@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
 #include <numeric>
 #include <sstream>
 #include <unordered_map>
@@ -176,6 +178,61 @@ class ChartMaker {
     }
     for (std::vector<int32_t>& half : split(piece.faces))
       for (std::vector<int32_t>& part : connected_parts(std::move(half))) make(std::move(part), depth + 1);
+  }
+
+  // Merges neighbouring charts while the union is still a valid chart, smallest
+  // chart first, each with the neighbour it shares the most edges with first; each
+  // pair is tried once. Then renumbers the charts densely.
+  void merge() {
+    std::unordered_map<int64_t, std::vector<int32_t>> edge_faces;
+    const int64_t V = mesh_.num_vertices();
+    auto edge = [&](int32_t f, int k) {
+      const int64_t a = mesh_.faces[3 * f + k], b = mesh_.faces[3 * f + (k + 1) % 3];
+      return std::min(a, b) * V + std::max(a, b);
+    };
+    for (int32_t f = 0; f < static_cast<int32_t>(out_.face_chart.size()); ++f)
+      if (out_.face_chart[f] >= 0)
+        for (int k = 0; k < 3; ++k) edge_faces[edge(f, k)].push_back(f);
+    std::vector<char> alive(out_.charts.size(), 1);
+    std::set<std::pair<int32_t, int32_t>> tried;
+    for (bool merged = true; merged;) {
+      merged = false;
+      std::vector<int32_t> order;
+      for (int32_t c = 0; c < static_cast<int32_t>(alive.size()); ++c)
+        if (alive[c]) order.push_back(c);
+      std::stable_sort(order.begin(), order.end(),
+                       [&](int32_t a, int32_t b) { return out_.charts[a].faces.size() < out_.charts[b].faces.size(); });
+      for (size_t i = 0; i < order.size() && !merged; ++i) {
+        const int32_t a = order[i];
+        std::map<int32_t, int64_t> shared;
+        for (int32_t f : out_.charts[a].faces)
+          for (int k = 0; k < 3; ++k) {
+            const std::vector<int32_t>& across = edge_faces[edge(f, k)];
+            if (across.size() == 2)
+              for (int32_t g : across)
+                if (out_.face_chart[g] != a) ++shared[out_.face_chart[g]];
+          }
+        std::vector<std::pair<int64_t, int32_t>> by_shared;
+        for (const auto& [b, n] : shared) by_shared.emplace_back(-n, b);
+        std::sort(by_shared.begin(), by_shared.end());
+        for (const auto& [n, b] : by_shared) {
+          if (!tried.insert(std::minmax(a, b)).second) continue;
+          std::vector<int32_t> faces = out_.charts[a].faces;
+          faces.insert(faces.end(), out_.charts[b].faces.begin(), out_.charts[b].faces.end());
+          if (!try_chart(make_piece(mesh_, std::move(faces))).empty()) continue;
+          alive[a] = alive[b] = 0;
+          alive.push_back(1);
+          merged = true;
+          break;
+        }
+      }
+    }
+    std::vector<Chart> kept;
+    for (size_t c = 0; c < alive.size(); ++c)
+      if (alive[c]) kept.push_back(std::move(out_.charts[c]));
+    out_.charts = std::move(kept);
+    for (size_t c = 0; c < out_.charts.size(); ++c)
+      for (int32_t f : out_.charts[c].faces) out_.face_chart[f] = static_cast<int32_t>(c);
   }
 
   // The connected pieces (across edges with exactly two faces in the set) of a face set.
@@ -350,6 +407,7 @@ Charts make_charts(const io::TriangleSoup& mesh, const ChartOptions& options) {
   ChartMaker maker(mesh, options, out);
   for (std::vector<int32_t>& region : by_region)
     for (std::vector<int32_t>& part : maker.connected_parts(std::move(region))) maker.make(std::move(part), 0);
+  maker.merge();
   return out;
 }
 

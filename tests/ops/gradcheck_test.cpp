@@ -16,6 +16,7 @@
 #include "geograd/ops/ops.h"
 #include "geograd/points/edge_conv.h"
 #include "geograd/points/interpolate.h"
+#include "geograd/recon/lift.h"
 #include "ops/gradcheck_cases.h"
 
 using namespace geograd;

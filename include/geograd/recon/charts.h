@@ -28,7 +28,11 @@
 // A split cuts the piece by the plane through the area-weighted median of its face
 // centroids, normal to their principal axis, then takes connected pieces again. A
 // piece that still fails at the depth bound (or cannot be split: one face) is
-// reported in `failed` with the reason of its last failure.
+// reported in `failed` with the reason of its last failure. Last, neighbouring
+// charts are merged while their union passes steps 1-4 (the smallest chart first,
+// with the neighbour sharing most edges first; each pair tried once): that undoes
+// the proxies' over-segmentation of flat or gently curved areas (a plane is one
+// chart) and the slivers VSA leaves along sharp features.
 //
 // Scale: UVs are scaled so that a chart's total UV area equals its 3-D area (a
 // least-squares-free, outlier-free match; the method's 20% edge-length quantile
