@@ -52,7 +52,7 @@ json distortion_json(double max, double mean) { return {{"max", max}, {"mean", m
 Command add_charts_command(CLI::App& app, const Globals& globals) {
   struct Options {
     std::string input, out;
-    int charts = 10, max_vertices = 1000;
+    recon::ChartOptions chart;
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -63,10 +63,16 @@ Command add_charts_command(CLI::App& app, const Globals& globals) {
                   "Textured mesh to write (.obj); the faces coloured by chart go to the same name with .charts.ply")
       ->required()
       ->check(output_named(".obj"));
-  sub->add_option("--charts", opt->charts, "Charts the segmentation aims at (more where --max-vertices asks)")
+  sub->add_option("--charts", opt->chart.target_charts, "Charts the segmentation aims at (more where --max-vertices asks)")
       ->check(CLI::Range(1, 100000));
-  sub->add_option("--max-vertices", opt->max_vertices, "Most vertices in one chart; larger ones are split")
+  sub->add_option("--max-vertices", opt->chart.max_chart_vertices, "Most vertices in one chart; larger ones are split")
       ->check(CLI::Range(3, 100000000));
+  sub->add_option("--max-angle-distortion", opt->chart.max_angle_distortion,
+                  "Largest s1 / s2 - 1 of a chart's triangles (singular values of the 3-D to UV map)")
+      ->check(positive_number());
+  sub->add_option("--max-area-distortion", opt->chart.max_area_distortion,
+                  "Largest |log(UV area / 3-D area)| of a chart's triangles")
+      ->check(positive_number());
   sub->add_flag("--json", opt->json, "Print the charts' sizes and distortion as JSON");
   return {sub, [opt, &globals] {
             const std::string ply = std::filesystem::path(opt->out).replace_extension(".charts.ply").string();
@@ -74,11 +80,8 @@ Command add_charts_command(CLI::App& app, const Globals& globals) {
             check_not_input(ply, {opt->input});
             const io::TriangleSoup mesh = io::read_mesh(opt->input, {io::PolygonPolicy::FanTriangulate});
             warn(globals, mesh.warnings);
-            recon::ChartOptions options;
-            options.target_charts = opt->charts;
-            options.max_chart_vertices = opt->max_vertices;
             const auto start = std::chrono::steady_clock::now();
-            const recon::Charts charts = recon::make_charts(mesh, options);
+            const recon::Charts charts = recon::make_charts(mesh, opt->chart);
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             std::vector<std::string> problems;
             for (const recon::FailedChart& f : charts.failed)
@@ -96,10 +99,14 @@ Command add_charts_command(CLI::App& app, const Globals& globals) {
               json j = {{"file", opt->input}, {"obj", opt->out}, {"ply", ply}, {"faces", mesh.num_faces()},
                         {"vertices", mesh.num_vertices()}, {"seconds", seconds}};
               j["warnings"] = mesh.warnings;
+              const recon::ChartDistortion all = recon::overall_distortion(charts.charts);
+              j["angle_distortion"] = distortion_json(all.max_angle, all.mean_angle);
+              j["area_distortion"] = distortion_json(all.max_area, all.mean_area);
               json& list = j["charts"] = json::array();
               for (size_t c = 0; c < charts.charts.size(); ++c) {
                 const recon::Chart& ch = charts.charts[c];
                 list.push_back({{"faces", ch.faces.size()},
+                                {"area", ch.area},
                                 {"vertices", ch.vertices.size()},
                                 {"boundary_vertices", ch.boundary.size()},
                                 {"color", io::color_hex(io::label_color(static_cast<int64_t>(c)))},
@@ -113,10 +120,13 @@ Command add_charts_command(CLI::App& app, const Globals& globals) {
               return;
             }
             std::ostream& o = out();
-            o << printable(opt->input) << ": " << charts.charts.size() << " charts, " << charts.failed.size()
-              << " failed, " << mesh.num_faces() << " faces (" << seconds << " s)\n"
-              << "chart  colour   faces  vertices  angle max/mean  area max/mean\n";
+            const recon::ChartDistortion all = recon::overall_distortion(charts.charts);
             char buf[160];
+            std::snprintf(buf, sizeof buf, "angle distortion max %.3f mean %.3f, area distortion max %.3f mean %.3f\n",
+                          all.max_angle, all.mean_angle, all.max_area, all.mean_area);
+            o << printable(opt->input) << ": " << charts.charts.size() << " charts, " << charts.failed.size()
+              << " failed, " << mesh.num_faces() << " faces (" << seconds << " s); " << buf
+              << "chart  colour   faces  vertices  angle max/mean  area max/mean\n";
             for (size_t c = 0; c < charts.charts.size(); ++c) {
               const recon::Chart& ch = charts.charts[c];
               std::snprintf(buf, sizeof buf, "%5zu  %s  %5zu  %8zu  %6.3f/%-6.3f   %6.3f/%.3f\n", c,

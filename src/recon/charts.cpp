@@ -297,7 +297,7 @@ class ChartMaker {
       return "area distortion " + fixed(d.max_area) + " above " + fixed(options_.max_area_distortion);
     const int32_t id = static_cast<int32_t>(out_.charts.size());
     for (int32_t f : p.faces) out_.face_chart[f] = id;
-    out_.charts.push_back({p.faces, p.vertices, p.triangles, std::move(uv), std::move(disc.boundary), d});
+    out_.charts.push_back({p.faces, p.vertices, p.triangles, std::move(uv), std::move(disc.boundary), area3, d});
     return "";
   }
 
@@ -358,6 +358,20 @@ ChartDistortion chart_distortion(const std::vector<double>& vertices, const std:
     weight += s.area3;
   }
   if (weight > 0) d.mean_angle /= weight, d.mean_area /= weight;
+  return d;
+}
+
+ChartDistortion overall_distortion(const std::vector<Chart>& charts) {
+  ChartDistortion d;
+  double area = 0;
+  for (const Chart& c : charts) {
+    d.max_angle = std::max(d.max_angle, c.distortion.max_angle);
+    d.max_area = std::max(d.max_area, c.distortion.max_area);
+    d.mean_angle += c.area * c.distortion.mean_angle;
+    d.mean_area += c.area * c.distortion.mean_area;
+    area += c.area;
+  }
+  if (area > 0) d.mean_angle /= area, d.mean_area /= area;
   return d;
 }
 

@@ -30,7 +30,7 @@ TEST_F(CliCharts, WritesAnAtlasAndColouredChartsWithASummary) {
   int64_t faces = 0;
   for (const auto& c : j["charts"]) {
     faces += c["faces"].get<int64_t>();
-    EXPECT_LE(c["angle_distortion"]["max"].get<double>(), 1.0);
+    EXPECT_LE(c["angle_distortion"]["max"].get<double>(), 0.5);
   }
   EXPECT_EQ(faces, j["faces"].get<int64_t>());
   // Every corner has texture coordinates, all in [0, 1].

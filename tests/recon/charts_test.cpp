@@ -102,8 +102,11 @@ TEST_P(RealMesh, EveryFaceInOneDiscChartAtThreeDScale) {
   EXPECT_GE(r.charts.size(), 2u);
   EXPECT_TRUE(r.failed.empty()) << r.failed.front().reason;
   const EdgeStats s = check_charts(mesh, r, options);
-  // Conformal maps at matched area keep edge lengths: typically within a few %.
-  EXPECT_LT(s.median_log_ratio, 0.15);
+  // Conformal maps at matched area keep edge lengths: typically within a few %,
+  // and never beyond what the bounds allow (s2 <= length ratio <= s1 with s1 / s2 <=
+  // 1 + a and s1 s2 within e^(+-A): |log ratio| <= (log(1 + a) + A) / 2).
+  EXPECT_LT(s.median_log_ratio, 0.1);
+  EXPECT_LE(s.max_log_ratio, 0.5 * (std::log1p(options.max_angle_distortion) + options.max_area_distortion) + 1e-9);
   RecordProperty("median_abs_log_edge_ratio", std::to_string(s.median_log_ratio));
   RecordProperty("max_abs_log_edge_ratio", std::to_string(s.max_log_ratio));
   std::printf("%s: %zu charts, |log(uv/3d edge)| median %.4f max %.4f\n", GetParam().c_str(), r.charts.size(),

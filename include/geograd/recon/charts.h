@@ -60,8 +60,8 @@ namespace geograd::recon {
 struct ChartOptions {
   int32_t target_charts = 10;        // VSA proxies (at least)
   int32_t max_chart_vertices = 1000;  // as the method's patches (under 1000 vertices)
-  double max_angle_distortion = 1.0;  // per triangle: s1 / s2 <= 2
-  double max_area_distortion = 1.6;   // per triangle: area ratio within [1/5, 5]
+  double max_angle_distortion = 0.5;     // per triangle: s1 / s2 <= 1.5
+  double max_area_distortion = 0.6931;   // per triangle: area ratio within [1/2, 2] (log 2)
   int32_t max_split_depth = 12;
   int32_t vsa_iterations = 20;
 };
@@ -77,6 +77,7 @@ struct Chart {
   std::vector<int32_t> triangles;  // faces.size() x 3 chart vertex ids, input winding
   std::vector<double> uv;          // vertices.size() x 2, at 3-D scale
   std::vector<int32_t> boundary;   // the boundary loop, chart vertex ids, the chart on its left
+  double area = 0;                 // 3-D surface area (= its UV area)
   ChartDistortion distortion;
 };
 
@@ -100,5 +101,8 @@ Charts make_charts(const io::TriangleSoup& mesh, const ChartOptions& options = {
 // infinite distortion.
 ChartDistortion chart_distortion(const std::vector<double>& vertices, const std::vector<int32_t>& triangles,
                                  const std::vector<double>& uv);
+
+// Over several charts: the largest maxima, the means weighted by chart area.
+ChartDistortion overall_distortion(const std::vector<Chart>& charts);
 
 }  // namespace geograd::recon
