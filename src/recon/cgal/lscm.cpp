@@ -6,6 +6,8 @@
 #include <CGAL/Surface_mesh_parameterization/Two_vertices_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/parameterize.h>
 
+#include <exception>
+
 #include "geograd/core/error.h"
 
 namespace geograd::recon {
@@ -47,7 +49,13 @@ LscmResult lscm(const std::vector<double>& vertices, const std::vector<int32_t>&
   using Border = SMP::Two_vertices_parameterizer_3<Mesh>;
   using Lscm = SMP::LSCM_parameterizer_3<Mesh, Border>;
   auto uvmap = mesh.add_property_map<Mesh::Vertex_index, Kernel::Point_2>("v:geograd_uv").first;
-  const SMP::Error_code status = SMP::parameterize(mesh, Lscm(Border(a, b)), border, uvmap);
+  SMP::Error_code status = SMP::OK;
+  try {  // CGAL's preconditions throw; one chart's failure must not stop the others
+    status = SMP::parameterize(mesh, Lscm(Border(a, b)), border, uvmap);
+  } catch (const std::exception& e) {
+    out.error = std::string("LSCM failed: ") + e.what();
+    return out;
+  }
   if (status != SMP::OK) {
     out.error = std::string("LSCM failed: ") + SMP::get_error_message(status);
     return out;
