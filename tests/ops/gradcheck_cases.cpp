@@ -33,6 +33,7 @@ const std::vector<GradCase>& op_cases() {
     add_points_cases(v);
     add_fused_linear_norm_cases(v);
     add_recon_cases(v);
+    add_lift_cases(v);
     return v;
   }();
   return cases;

@@ -36,5 +36,6 @@ void add_edge_conv_cases(std::vector<GradCase>& out);  // tests/ops/edge_conv_ca
 void add_points_cases(std::vector<GradCase>& out);  // tests/ops/points_cases.cpp
 void add_fused_linear_norm_cases(std::vector<GradCase>& out);  // tests/ops/fused_linear_norm_cases.cpp
 void add_recon_cases(std::vector<GradCase>& out);  // tests/ops/recon_cases.cpp
+void add_lift_cases(std::vector<GradCase>& out);  // tests/ops/lift_cases.cpp
 
 }  // namespace geograd::testing

@@ -18,6 +18,7 @@
 #include "geograd/points/interpolate.h"
 #include "geograd/recon/inclusion_score.h"
 #include "geograd/recon/triangle_shape.h"
+#include "geograd/recon/lift.h"
 #include "ops/gradcheck_cases.h"
 
 using namespace geograd;

@@ -13,6 +13,7 @@
 namespace geograd {
 namespace ops {
 
+// x (any shape) -> x; backward: g * min(1, max_norm / |g|), |g| over the whole tensor.
 struct ClipBackwardNorm {
   static constexpr const char* name = "clip_backward_norm";
   double max_norm = 0;
