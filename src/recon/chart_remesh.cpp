@@ -14,8 +14,10 @@
 #include "geograd/ops/ops.h"
 #include "geograd/optim/adam.h"
 #include "geograd/recon/inclusion_score.h"
+#include "geograd/recon/lift.h"
 #include "geograd/recon/regular_triangulation.h"
 #include "geograd/recon/triangle_shape.h"
+#include "geograd/recon/uv_locate.h"
 
 namespace geograd::recon {
 namespace {
@@ -27,6 +29,11 @@ constexpr double kMaxWeight = 0.5;      // squared edge lengths: a weight cannot
 constexpr double kEquilateral2 = 0.8660254037844386;  // twice the area of the unit equilateral triangle
 
 double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
+
+std::vector<double> values(const Tensor& t) {
+  const Tensor d = t.to(DType::F64);
+  return std::vector<double>(d.data<double>(), d.data<double>() + d.numel());
+}
 
 double polygon_area(const std::vector<double>& uv, int64_t b) {
   double a = 0;
@@ -55,62 +62,44 @@ double segment_distance(double x, double y, double ax, double ay, double bx, dou
   return std::hypot(x - ax - t * dx, y - ay - t * dy);
 }
 
-// The chart's UV mesh as per-face affine maps uv -> xyz, and a point's face.
-struct Lifting {
-  std::vector<std::array<double, 9>> map;  // per face: column u (3), column v (3), offset (3)
-  std::vector<double> scale;               // per face: sqrt(3-D area / UV area)
-  std::vector<double> uv;
-  std::vector<int32_t> faces;
+// The chart's UV mesh: where a UV point lies, what it lifts to, and the local
+// scale of the parameterisation.
+struct ChartMesh {
+  UvLocator locator;
+  Tensor uv, xyz, triangles;  // (m, 2), (m, 3), int32 (f, 3): the lift's constants
+  std::vector<double> scale;  // per face: sqrt(3-D area / UV area)
 
-  explicit Lifting(const ChartDomain& d) : uv(d.uv), faces(d.faces) {
-    const size_t f = faces.size() / 3;
-    map.resize(f);
-    scale.resize(f);
-    for (size_t t = 0; t < f; ++t) {
-      const int32_t a = faces[3 * t], b = faces[3 * t + 1], c = faces[3 * t + 2];
-      const double e1u = uv[2 * b] - uv[2 * a], e1v = uv[2 * b + 1] - uv[2 * a + 1];
-      const double e2u = uv[2 * c] - uv[2 * a], e2v = uv[2 * c + 1] - uv[2 * a + 1];
-      const double det = cross2(e1u, e1v, e2u, e2v);
-      GEOGRAD_CHECK(det > 0, "remesh_chart: UV face ", t, " is flipped or degenerate (signed area ", det / 2, ")");
-      std::array<double, 9>& m = map[t];
-      double area3 = 0;
-      std::array<double, 3> e1{}, e2{};
-      for (int k = 0; k < 3; ++k) {
-        e1[k] = d.xyz[3 * b + k] - d.xyz[3 * a + k], e2[k] = d.xyz[3 * c + k] - d.xyz[3 * a + k];
-        // [e1 e2] M^-1 with M = [[e1u e2u] [e1v e2v]]
-        m[k] = (e1[k] * e2v - e2[k] * e1v) / det;
-        m[3 + k] = (e2[k] * e1u - e1[k] * e2u) / det;
-        m[6 + k] = d.xyz[3 * a + k] - m[k] * uv[2 * a] - m[3 + k] * uv[2 * a + 1];
-      }
-      const double cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
-                   cz = e1[0] * e2[1] - e1[1] * e2[0];
-      area3 = std::sqrt(cx * cx + cy * cy + cz * cz);
-      scale[t] = std::sqrt(area3 / det);
+  explicit ChartMesh(const ChartDomain& d)
+      : locator(d.uv, d.faces),
+        uv(Tensor::from_vector(d.uv, Shape{static_cast<int64_t>(d.uv.size() / 2), 2})),
+        xyz(Tensor::from_vector(d.xyz, Shape{static_cast<int64_t>(d.xyz.size() / 3), 3})),
+        triangles(Tensor::from_vector(d.faces, Shape{static_cast<int64_t>(d.faces.size() / 3), 3})) {
+    for (size_t t = 0; t < d.faces.size(); t += 3) {
+      const int32_t a = d.faces[t], b = d.faces[t + 1], c = d.faces[t + 2];
+      const double twice_uv = cross2(d.uv[2 * b] - d.uv[2 * a], d.uv[2 * b + 1] - d.uv[2 * a + 1],
+                                     d.uv[2 * c] - d.uv[2 * a], d.uv[2 * c + 1] - d.uv[2 * a + 1]);
+      GEOGRAD_CHECK(twice_uv > 0, "remesh_chart: UV face ", t / 3, " is flipped or degenerate (signed area ",
+                    twice_uv / 2, ")");
+      double e1[3], e2[3];
+      for (int k = 0; k < 3; ++k) e1[k] = d.xyz[3 * b + k] - d.xyz[3 * a + k], e2[k] = d.xyz[3 * c + k] - d.xyz[3 * a + k];
+      const double nx = e1[1] * e2[2] - e1[2] * e2[1], ny = e1[2] * e2[0] - e1[0] * e2[2], nz = e1[0] * e2[1] - e1[1] * e2[0];
+      scale.push_back(std::sqrt(std::sqrt(nx * nx + ny * ny + nz * nz) / twice_uv));
     }
   }
 
-  // The face containing (x, y), or the one whose centroid is nearest.
-  int32_t locate(double x, double y) const {
-    int32_t best = 0;
-    double best_d = INFINITY;
-    for (size_t t = 0; t < faces.size() / 3; ++t) {
-      const int32_t a = faces[3 * t], b = faces[3 * t + 1], c = faces[3 * t + 2];
-      const double ua = uv[2 * a], va = uv[2 * a + 1], ub = uv[2 * b], vb = uv[2 * b + 1], uc = uv[2 * c],
-                   vc = uv[2 * c + 1];
-      const double w0 = cross2(ub - x, vb - y, uc - x, vc - y), w1 = cross2(uc - x, vc - y, ua - x, va - y),
-                   w2 = cross2(ua - x, va - y, ub - x, vb - y);
-      if (w0 >= 0 && w1 >= 0 && w2 >= 0) return static_cast<int32_t>(t);
-      const double d = std::hypot((ua + ub + uc) / 3 - x, (va + vb + vc) / 3 - y);
-      if (d < best_d) best_d = d, best = static_cast<int32_t>(t);
-    }
-    return best;
+  int32_t face_of(double x, double y) const { return locator.locate({x, y}).face[0]; }
+  Tensor faces_of(const Tensor& points) const {
+    return Tensor::from_vector(locator.locate(values(points)).face, Shape{points.size(0)});
+  }
+  Tensor lift_points(const Tensor& points, const Tensor& faces) const {
+    return lift(points, xyz, uv, triangles, faces);
   }
 };
 
 // Interior samples by dart throwing: at least 0.78 local edge lengths apart (the
 // density of an equilateral mesh of unit edges, for random sequential packing) and
 // 0.6 from the boundary.
-std::vector<double> seed_interior(const std::vector<double>& poly, const Lifting& lift, uint64_t seed) {
+std::vector<double> seed_interior(const std::vector<double>& poly, const ChartMesh& chart, uint64_t seed) {
   const int64_t b = static_cast<int64_t>(poly.size() / 2);
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   for (int64_t i = 0; i < b; ++i) {
@@ -127,7 +116,7 @@ std::vector<double> seed_interior(const std::vector<double>& poly, const Lifting
   for (int64_t a = 0; a < attempts; ++a) {
     const double x = rng.uniform(x0, x1), y = rng.uniform(y0, y1);
     if (!inside_polygon(poly, x, y)) continue;
-    const double r = 0.78 / lift.scale[lift.locate(x, y)];
+    const double r = 0.78 / chart.scale[chart.face_of(x, y)];
     bool ok = true;
     for (int64_t i = 0; i < b && ok; ++i) {
       const int64_t j = (i + 1) % b;
@@ -151,11 +140,11 @@ std::vector<double> seed_interior(const std::vector<double>& poly, const Lifting
 struct Frame {
   InclusionCandidates candidates;
   Tensor corners;                  // int32 (n T, 3): the candidate triangles' vertices
-  Tensor map_u, map_v, map_offset; // (n, 3): each point's face map
+  Tensor faces;                    // int32 (n): each point's UV face
   Tensor edge_a, edge_normal;      // (m_interior, 2): nearest boundary edge's start and inward normal
 };
 
-Frame make_frame(const std::vector<double>& p, const std::vector<double>& w, int64_t b, const Lifting& lift,
+Frame make_frame(const std::vector<double>& p, const std::vector<double>& w, int64_t b, const ChartMesh& chart,
                  const std::vector<double>& poly) {
   const int64_t n = static_cast<int64_t>(w.size());
   Frame f;
@@ -173,14 +162,7 @@ Frame make_frame(const std::vector<double>& p, const std::vector<double>& w, int
       corners[3 * q + 2] = pq[2 * q] < 0 ? corners[3 * q] : nb[i * K + pq[2 * q + 1]];
     }
   f.corners = Tensor::from_vector(corners, Shape{n * T, 3});
-  std::vector<double> mu(3 * n), mv(3 * n), mo(3 * n);
-  for (int64_t i = 0; i < n; ++i) {
-    const auto& m = lift.map[lift.locate(p[2 * i], p[2 * i + 1])];
-    for (int k = 0; k < 3; ++k) mu[3 * i + k] = m[k], mv[3 * i + k] = m[3 + k], mo[3 * i + k] = m[6 + k];
-  }
-  f.map_u = Tensor::from_vector(mu, Shape{n, 3});
-  f.map_v = Tensor::from_vector(mv, Shape{n, 3});
-  f.map_offset = Tensor::from_vector(mo, Shape{n, 3});
+  f.faces = Tensor::from_vector(chart.locator.locate(p).face, Shape{n});
   std::vector<double> ea, en;
   for (int64_t i = b; i < n; ++i) {
     int64_t best = 0;
@@ -208,11 +190,11 @@ Tensor column(const Tensor& x, int64_t c) { return slice(x, 1, c, c + 1); }
 // area against the unit equilateral triangle's, angles against 60 degrees (through
 // | |cos| - 1/2 |), each weighted by the score; and the repulsion of interior points
 // from their nearest boundary edge.
-Tensor chart_loss(const Tensor& points, const Tensor& weights, const Frame& f, int64_t b) {
+Tensor chart_loss(const Tensor& points, const Tensor& weights, const Frame& f, const ChartMesh& chart, int64_t b) {
   InclusionOptions o;
   o.sharpness = kSharpness;
   const Tensor s = reshape(inclusion_score(points, clamp(abs(weights), 0, kMaxWeight), f.candidates, o), {-1});
-  const Tensor xyz = f.map_u * column(points, 0) + f.map_v * column(points, 1) + f.map_offset;
+  const Tensor xyz = chart.lift_points(points, f.faces);
   const Tensor shape = triangle_shape(xyz, f.corners);
   const Tensor area2 = reshape(column(shape, 0), {-1});
   const Tensor angle = sum(abs(abs(slice(shape, 1, 1, 4)) - 0.5), {1});
@@ -237,11 +219,6 @@ std::vector<int32_t> inside_faces(const std::vector<int32_t>& tris, const std::v
     if (inside_polygon(poly, x, y)) out.insert(out.end(), tris.begin() + t, tris.begin() + t + 3);
   }
   return out;
-}
-
-std::vector<double> values(const Tensor& t) {
-  const Tensor d = t.to(DType::F64);
-  return std::vector<double>(d.data<double>(), d.data<double>() + d.numel());
 }
 
 }  // namespace
@@ -287,10 +264,10 @@ ChartRemeshResult remesh_chart(const ChartDomain& domain, const ChartRemeshOptio
     for (double& x : *v) x /= L;
   const double area = polygon_area(d.boundary_uv, b);
   GEOGRAD_CHECK(area > 0, "remesh_chart: the boundary is not counter-clockwise in UV (signed area ", area * L * L, ")");
-  const Lifting lift(d);
+  const ChartMesh chart(d);
 
   // Points: the boundary (frozen), then the interior samples; weights 0.1 +- 0.05.
-  std::vector<double> interior = seed_interior(d.boundary_uv, lift, options.seed);
+  std::vector<double> interior = seed_interior(d.boundary_uv, chart, options.seed);
   const int64_t n = b + static_cast<int64_t>(interior.size() / 2);
   GEOGRAD_CHECK(n >= 3, "remesh_chart: the chart is too small for its target edge length");
   std::vector<double> p0 = d.boundary_uv;
@@ -310,10 +287,10 @@ ChartRemeshResult remesh_chart(const ChartDomain& domain, const ChartRemeshOptio
   Frame frame;
   for (int step = 0; step < std::max(options.steps, 0) + 1; ++step) {
     const Tensor points = n > b ? concat({boundary, moving}, 0) : boundary;
-    if (step % std::max(options.refresh, 1) == 0) frame = make_frame(values(points), values(weights), b, lift, d.boundary_uv);
+    if (step % std::max(options.refresh, 1) == 0) frame = make_frame(values(points), values(weights), b, chart, d.boundary_uv);
     if (step == options.steps) break;
     adam.zero_grad();
-    const Tensor loss = chart_loss(points, weights, frame, b);
+    const Tensor loss = chart_loss(points, weights, frame, chart, b);
     if (step == 0) result.initial_loss = loss.item();
     result.final_loss = loss.item();
     loss.backward();
@@ -340,14 +317,14 @@ ChartRemeshResult remesh_chart(const ChartDomain& domain, const ChartRemeshOptio
     GEOGRAD_CHECK(problem.empty(), "remesh_chart: no triangulation tiles the chart (", problem, ")");
   }
   result.faces = faces;
+  NoGradGuard no_grad;
+  const Tensor pt = Tensor::from_vector(p, Shape{n, 2});
+  const std::vector<double> lifted = values(chart.lift_points(pt, chart.faces_of(pt)));
   result.uv.resize(2 * n);
   result.xyz.resize(3 * n);
   for (int64_t i = 0; i < n; ++i) {
     result.uv[2 * i] = p[2 * i] * L, result.uv[2 * i + 1] = p[2 * i + 1] * L;
-    const auto& m = lift.map[lift.locate(p[2 * i], p[2 * i + 1])];
-    for (int k = 0; k < 3; ++k)
-      result.xyz[3 * i + k] = i < b ? domain.boundary_xyz[3 * i + k]
-                                    : (m[k] * p[2 * i] + m[3 + k] * p[2 * i + 1] + m[6 + k]) * L;
+    for (int k = 0; k < 3; ++k) result.xyz[3 * i + k] = i < b ? domain.boundary_xyz[3 * i + k] : lifted[3 * i + k] * L;
   }
   return result;
 }
