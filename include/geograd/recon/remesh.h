@@ -1,0 +1,71 @@
+#pragma once
+// Remeshing a triangle mesh to a given resolution with well-shaped triangles.
+//
+// RemeshMethod::Isotropic is the baseline: CGAL's isotropic remeshing
+// (Polygon_mesh_processing::isotropic_remeshing: split edges longer than 4/3 of
+// the target, collapse those shorter than 4/5, flip towards valence 6, tangential
+// relaxation, projection back onto the input), `steps` rounds of it. Boundaries
+// and sharp edges (dihedral angle above `sharp_angle_deg`) are constrained: they
+// stay on their polylines, are split and collapsed only along them, and their
+// corners (vertices with other than two constrained edges) do not move.
+// Before remeshing, the input is repaired as CGAL requires, each repair reported
+// in RemeshResult::warnings: duplicate vertices merged, faces with a repeated
+// corner or repeated faces dropped, non-manifold edges and vertices split apart,
+// faces reoriented consistently, zero-area faces removed. Several connected
+// components are remeshed together (each keeps its own surface).
+//
+// Resolution: target_edge, or target_vertices (about that many vertices: the
+// edge length of equilateral triangles covering the area with V = F / 2, as for a
+// closed mesh, then corrected by the measured vertex count, at most twice, so the
+// result lands within a few percent), or neither (the input's mean edge length).
+//
+// Deterministic: the same input and options give the same mesh.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geograd/io/mesh_io.h"
+
+namespace geograd::recon {
+
+enum class RemeshMethod { Isotropic };
+
+// Every method by its command-line name, in --help order: the one list the CLI
+// reads.
+const std::vector<std::pair<std::string, RemeshMethod>>& remesh_methods();
+const std::string& remesh_method_name(RemeshMethod method);
+
+struct RemeshOptions {
+  RemeshMethod method = RemeshMethod::Isotropic;
+  double target_edge = 0;       // > 0: this edge length
+  int64_t target_vertices = 0;  // > 0: about this many vertices (not with target_edge)
+  bool adaptive = false;        // edge length following curvature (not Isotropic: it is uniform)
+  uint64_t seed = 0;            // for methods that draw random numbers (Isotropic draws none)
+  int steps = 5;                // Isotropic: rounds of split / collapse / flip / relax
+  double sharp_angle_deg = 60;  // edges whose faces turn by more are kept as features
+};
+
+struct RemeshStage {
+  std::string name;  // e.g. "repair", "sharp_edges", "remesh"
+  double seconds = 0;
+};
+
+struct RemeshResult {
+  std::vector<double> vertices;       // V x 3
+  std::vector<int32_t> faces;         // F x 3
+  std::vector<std::string> warnings;  // what was repaired in the input
+  std::vector<RemeshStage> stages;    // in order
+  double target_edge = 0;             // the edge length the last pass aimed at
+  int passes = 0;                     // remeshing passes (more than 1 when correcting towards target_vertices)
+
+  int64_t num_vertices() const { return static_cast<int64_t>(vertices.size() / 3); }
+  int64_t num_faces() const { return static_cast<int64_t>(faces.size() / 3); }
+};
+
+// Errors (geograd::Error naming mesh.source): both or a negative target, steps
+// below 1, an option the method does not take, an input with no face of non-zero
+// area or one CGAL cannot make a surface of.
+RemeshResult remesh(const io::TriangleSoup& mesh, const RemeshOptions& options);
+
+}  // namespace geograd::recon

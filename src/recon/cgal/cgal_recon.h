@@ -1,0 +1,28 @@
+#pragma once
+// What recon's CGAL code (src/recon/cgal/*.cpp, compiled with CGAL's flags) gives
+// the rest of recon, in plain types: this header includes no CGAL.
+#include <cstdint>
+#include <vector>
+
+#include "geograd/io/mesh_io.h"
+#include "geograd/recon/remesh.h"
+
+namespace geograd::recon::cgal {
+
+// For each query point (n x 3), the distance to the nearest point of the mesh's
+// surface and the face that point lies on (an AABB tree over the faces of
+// non-zero area). The mesh must have such a face and valid indices.
+struct ClosestFaces {
+  std::vector<double> distance;  // n
+  std::vector<int32_t> face;     // n, indices into mesh.faces
+};
+ClosestFaces closest_faces(const io::TriangleSoup& mesh, const std::vector<float>& points);
+
+// Pairs of faces intersecting other than in a shared edge or vertex (see
+// recon/mesh_quality.h for what is counted on a non-manifold mesh).
+int64_t self_intersections(const io::TriangleSoup& mesh);
+
+// recon::remesh with RemeshMethod::Isotropic (options already checked).
+RemeshResult isotropic_remesh(const io::TriangleSoup& mesh, const RemeshOptions& options);
+
+}  // namespace geograd::recon::cgal

@@ -1,0 +1,126 @@
+// RemeshMethod::Isotropic: CGAL's isotropic remeshing with features kept (see
+// recon/remesh.h).
+#include <CGAL/Polygon_mesh_processing/detect_features.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+
+#include "cgal_recon.h"
+#include "geograd/core/error.h"
+#include "surface_mesh.h"
+
+namespace geograd::recon::cgal {
+
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Edge = SurfaceMesh::Edge_index;
+using Vertex = SurfaceMesh::Vertex_index;
+constexpr const char* kEdgeFeature = "e:geograd_feature";
+constexpr const char* kVertexCorner = "v:geograd_corner";
+
+class StageClock {
+ public:
+  explicit StageClock(RemeshResult& r) : result_(r), start_(std::chrono::steady_clock::now()) {}
+  void stage(const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    result_.stages.push_back({name, std::chrono::duration<double>(now - start_).count()});
+    start_ = now;
+  }
+
+ private:
+  RemeshResult& result_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// Marks sharp and boundary edges as features and the vertices where feature
+// lines end or meet (not exactly two feature edges) as corners.
+void mark_features(SurfaceMesh& mesh, double sharp_angle_deg) {
+  auto feature = mesh.add_property_map<Edge, bool>(kEdgeFeature, false).first;
+  auto corner = mesh.add_property_map<Vertex, bool>(kVertexCorner, false).first;
+  PMP::detect_sharp_edges(mesh, sharp_angle_deg, feature);
+  for (Edge e : mesh.edges())
+    if (mesh.is_border(e)) feature[e] = true;
+  for (Vertex v : mesh.vertices()) {
+    int n = 0;
+    for (auto h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh)) n += feature[mesh.edge(h)];
+    corner[v] = n != 0 && n != 2;
+  }
+}
+
+// One remeshing of a copy of `input` (its feature maps come along) at edge length L.
+SurfaceMesh remesh_once(const SurfaceMesh& input, double L, int steps) {
+  SurfaceMesh mesh = input;
+  auto feature = mesh.property_map<Edge, bool>(kEdgeFeature).first;
+  auto corner = mesh.property_map<Vertex, bool>(kVertexCorner).first;
+  // protect_constraints stays false: feature edges are split and collapsed along
+  // their own polylines (never flipped, their corners fixed), so a dense feature
+  // line does not keep a coarse budget out of reach, and the long constrained
+  // edges CGAL's docs warn about (for protected constraints) need no split first.
+  PMP::isotropic_remeshing(faces(mesh), L, mesh,
+                           PMP::parameters::number_of_iterations(static_cast<unsigned>(steps))
+                               .edge_is_constrained_map(feature)
+                               .vertex_is_constrained_map(corner)
+                               .protect_constraints(false)
+                               .relax_constraints(true));
+  mesh.collect_garbage();
+  return mesh;
+}
+
+double mean_edge_length(const SurfaceMesh& mesh) {
+  double sum = 0;
+  for (Edge e : mesh.edges()) sum += PMP::edge_length(mesh.halfedge(e), mesh);
+  return sum / static_cast<double>(mesh.number_of_edges());
+}
+
+}  // namespace
+
+RemeshResult isotropic_remesh(const io::TriangleSoup& soup, const RemeshOptions& options) {
+  RemeshResult result;
+  StageClock clock(result);
+  SurfaceMesh input = to_surface_mesh(soup, result.warnings);
+  const size_t faces_before = input.number_of_faces();
+  const bool all_removed = PMP::remove_degenerate_faces(input);
+  input.collect_garbage();
+  if (input.number_of_faces() < faces_before)
+    result.warnings.push_back(soup.source + ": removed " + std::to_string(faces_before - input.number_of_faces()) +
+                              " faces of zero area (collapsing their shortest edges)");
+  if (!all_removed) result.warnings.push_back(soup.source + ": some faces of zero area could not be removed");
+  GEOGRAD_CHECK(input.number_of_faces() > 0, soup.source, ": no face of non-zero area to remesh");
+  clock.stage("repair");
+
+  mark_features(input, options.sharp_angle_deg);
+  clock.stage("sharp_edges");
+
+  const int64_t budget = options.target_vertices;
+  double L = options.target_edge;
+  if (budget > 0) {
+    // Equilateral triangles of side L have area sqrt(3)/4 L^2; a closed mesh has V = F / 2.
+    L = std::sqrt(2 * PMP::area(input) / (std::sqrt(3.0) * static_cast<double>(budget)));
+  } else if (L <= 0) {
+    L = mean_edge_length(input);
+  }
+  constexpr int kMaxPasses = 3;      // the estimate, then at most two corrections
+  constexpr double kClose = 0.03;    // near enough to the budget to stop correcting
+  SurfaceMesh mesh;
+  for (int pass = 1;; ++pass) {
+    mesh = remesh_once(input, L, options.steps);
+    result.target_edge = L;
+    result.passes = pass;
+    if (budget <= 0 || pass == kMaxPasses) break;
+    const double ratio = static_cast<double>(mesh.number_of_vertices()) / static_cast<double>(budget);
+    if (std::abs(ratio - 1) <= kClose) break;
+    L *= std::sqrt(ratio);  // vertices scale as 1 / L^2
+  }
+  clock.stage("remesh");
+
+  from_surface_mesh(mesh, result.vertices, result.faces);
+  clock.stage("output");
+  return result;
+}
+
+}  // namespace geograd::recon::cgal
