@@ -1,6 +1,7 @@
 #pragma once
 // Writing meshes a person can open: binary-free ASCII PLY with per-face colours
-// (MeshLab, Blender and ParaView read `red green blue` uchar face properties),
+// (MeshLab, Blender and ParaView read `red green blue` uchar face properties)
+// and plain OBJ,
 // written atomically (io/atomic_file.h) when given a path.
 #include <array>
 #include <cstdint>
@@ -16,7 +17,8 @@ using Rgb = std::array<uint8_t, 3>;
 Rgb label_color(int64_t label);
 std::string color_hex(const Rgb& c);  // "#rrggbb"
 
-// vertices: V x 3; faces: F x 3; face_colors: F colours. Throws IoError.
+// vertices: V x 3; faces: F x 3; face_colors: F colours, or none (a PLY without
+// colour properties). Throws IoError.
 void write_colored_ply(std::ostream& out, const std::vector<double>& vertices, const std::vector<int32_t>& faces,
                        const std::vector<Rgb>& face_colors);
 void write_colored_ply(const std::string& path, const std::vector<double>& vertices, const std::vector<int32_t>& faces,
@@ -28,5 +30,10 @@ void write_labelled_points_ply(std::ostream& out, const std::vector<double>& poi
                                const std::vector<int32_t>& labels);
 void write_labelled_points_ply(const std::string& path, const std::vector<double>& points,
                                const std::vector<int32_t>& labels);
+
+// A plain Wavefront OBJ: `v x y z` lines, then `f a b c` (1-based). vertices:
+// V x 3; faces: F x 3. Throws IoError.
+void write_obj(std::ostream& out, const std::vector<double>& vertices, const std::vector<int32_t>& faces);
+void write_obj(const std::string& path, const std::vector<double>& vertices, const std::vector<int32_t>& faces);
 
 }  // namespace geograd::io

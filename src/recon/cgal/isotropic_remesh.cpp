@@ -37,18 +37,54 @@ class StageClock {
   std::chrono::steady_clock::time_point start_;
 };
 
-// Marks sharp and boundary edges as features and the vertices where feature
-// lines end or meet (not exactly two feature edges) as corners.
-void mark_features(SurfaceMesh& mesh, double sharp_angle_deg) {
+// Unmarks each group of connected sharp edges shorter in all than the target
+// edge: such a fold (a small tent of sharp triangles in a scan, say) cannot be
+// drawn at this resolution, and kept as a constraint it could never be
+// collapsed, holding slivers around it.
+void drop_short_features(SurfaceMesh& mesh, SurfaceMesh::Property_map<Edge, bool> sharp, double target_edge) {
+  std::vector<char> seen(mesh.number_of_vertices(), 0);
+  for (Vertex start : mesh.vertices()) {
+    if (seen[start.idx()]) continue;
+    seen[start.idx()] = 1;
+    std::vector<Vertex> stack = {start};
+    std::vector<Edge> group;
+    double length = 0;
+    while (!stack.empty()) {
+      const Vertex v = stack.back();
+      stack.pop_back();
+      for (auto h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh)) {
+        const Edge e = mesh.edge(h);
+        if (!sharp[e]) continue;
+        const Vertex w = mesh.source(h);
+        if (!seen[w.idx()]) {
+          seen[w.idx()] = 1;
+          stack.push_back(w);
+        }
+        if (v < w) {  // each edge once
+          group.push_back(e);
+          length += PMP::edge_length(h, mesh);
+        }
+      }
+    }
+    if (length < target_edge)
+      for (Edge e : group) sharp[e] = false;
+  }
+}
+
+// Marks sharp edges (dihedral angle above sharp_angle_deg) and boundary edges
+// as features, and the vertices where feature lines meet (more than two feature
+// edges) as corners. The ends of a feature line stay free to slide along it.
+void mark_features(SurfaceMesh& mesh, double sharp_angle_deg, double target_edge) {
   auto feature = mesh.add_property_map<Edge, bool>(kEdgeFeature, false).first;
   auto corner = mesh.add_property_map<Vertex, bool>(kVertexCorner, false).first;
   PMP::detect_sharp_edges(mesh, sharp_angle_deg, feature);
+  drop_short_features(mesh, feature, target_edge);
   for (Edge e : mesh.edges())
     if (mesh.is_border(e)) feature[e] = true;
   for (Vertex v : mesh.vertices()) {
     int n = 0;
     for (auto h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh)) n += feature[mesh.edge(h)];
-    corner[v] = n != 0 && n != 2;
+    corner[v] = n > 2;
   }
 }
 
@@ -93,9 +129,6 @@ RemeshResult isotropic_remesh(const io::TriangleSoup& soup, const RemeshOptions&
   GEOGRAD_CHECK(input.number_of_faces() > 0, soup.source, ": no face of non-zero area to remesh");
   clock.stage("repair");
 
-  mark_features(input, options.sharp_angle_deg);
-  clock.stage("sharp_edges");
-
   const int64_t budget = options.target_vertices;
   double L = options.target_edge;
   if (budget > 0) {
@@ -104,6 +137,9 @@ RemeshResult isotropic_remesh(const io::TriangleSoup& soup, const RemeshOptions&
   } else if (L <= 0) {
     L = mean_edge_length(input);
   }
+  mark_features(input, options.sharp_angle_deg, L);
+  clock.stage("sharp_edges");
+
   constexpr int kMaxPasses = 3;      // the estimate, then at most two corrections
   constexpr double kClose = 0.03;    // near enough to the budget to stop correcting
   SurfaceMesh mesh;

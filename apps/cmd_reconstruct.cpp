@@ -1,0 +1,120 @@
+// geograd reconstruct INPUT --out OUT.(ply|obj) [--target-edge L | --vertices N]
+// [--method M] [--steps K] [--seed S] [--json]: remeshes INPUT (recon/remesh.h)
+// and writes the result, with its size, the time of each stage and the shape of
+// its triangles.
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <ostream>
+
+#include "cli.h"
+#include "geograd/core/error.h"
+#include "geograd/io/mesh_io.h"
+#include "geograd/io/mesh_write.h"
+#include "geograd/recon/mesh_quality.h"
+#include "geograd/recon/remesh.h"
+
+namespace geograd::cli {
+
+namespace {
+
+constexpr double kMaxVertices = 1e7;
+
+std::string method_list() {
+  std::string s;
+  for (const auto& [name, method] : recon::remesh_methods()) s += (s.empty() ? "" : ", ") + name;
+  return s;
+}
+
+void write_mesh(const std::string& path, const recon::RemeshResult& r) {
+  if (io::lower_extension(path) == ".obj")
+    io::write_obj(path, r.vertices, r.faces);
+  else
+    io::write_colored_ply(path, r.vertices, r.faces, {});
+}
+
+}  // namespace
+
+Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
+  struct Options {
+    std::string input, out;
+    recon::RemeshOptions remesh;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("reconstruct", "Remesh a mesh to a target resolution with well-shaped triangles");
+  sub->add_option("input", opt->input, "Mesh file (.obj .off .ply .stl)")->required();
+  sub->add_option("--out", opt->out, "Mesh to write (.ply or .obj)")
+      ->required()
+      ->check(output_named(".ply", true) | output_named(".obj", true));
+  CLI::Option* edge = sub->add_option("--target-edge", opt->remesh.target_edge, "Target edge length")
+                          ->check(positive_number());
+  sub->add_option("--vertices", opt->remesh.target_vertices,
+                  "About this many vertices (within a few percent), instead of --target-edge; neither: the input's "
+                  "mean edge length")
+      ->check(number_in(4, kMaxVertices))
+      ->excludes(edge);
+  std::map<std::string, recon::RemeshMethod> methods(recon::remesh_methods().begin(), recon::remesh_methods().end());
+  sub->add_option("--method", opt->remesh.method, "Remeshing method: " + method_list() + " (default isotropic)")
+      ->transform(CLI::CheckedTransformer(methods));
+  sub->add_option("--sharp-angle", opt->remesh.sharp_angle_deg,
+                  "Edges whose faces turn by more than this many degrees are kept as features (default 60; 180: "
+                  "none)")
+      ->check(number_in(0, 180));
+  sub->add_option("--steps", opt->remesh.steps, "Remeshing rounds (default 5)")->check(number_in(1, 100));
+  sub->add_option("--seed", opt->remesh.seed, "Seed, for methods that draw random numbers (default 0)")
+      ->check(seed_value());
+  sub->add_flag("--json", opt->json, "Print the summary as JSON");
+  return {sub, [opt, &globals] {
+            check_not_input(opt->out, {opt->input});
+            const io::TriangleSoup input = io::read_mesh(opt->input, {io::PolygonPolicy::FanTriangulate});
+            warn(globals, input.warnings);
+            recon::RemeshResult r = recon::remesh(input, opt->remesh);
+            warn(globals, r.warnings);
+            GEOGRAD_CHECK(r.num_faces() > 0, opt->input, ": remeshing left no faces; nothing written");
+            const recon::MeshQuality q = recon::mesh_quality(io::TriangleSoup{opt->out, r.vertices, r.faces, {}});
+            const auto start = std::chrono::steady_clock::now();
+            write_mesh(opt->out, r);
+            r.stages.push_back({"write", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+            double total = 0;
+            for (const recon::RemeshStage& s : r.stages) total += s.seconds;
+
+            if (opt->json) {
+              nlohmann::ordered_json seconds;
+              for (const recon::RemeshStage& s : r.stages) seconds[s.name] = s.seconds;
+              seconds["total"] = total;
+              print_json({{"file", opt->input},
+                          {"out", opt->out},
+                          {"method", recon::remesh_method_name(opt->remesh.method)},
+                          {"vertices", r.num_vertices()},
+                          {"faces", r.num_faces()},
+                          {"target_edge", r.target_edge},
+                          {"passes", r.passes},
+                          {"min_angle_deg", q.min_angle_deg},
+                          {"angles_30_90", q.angles_30_90},
+                          {"radius_ratio", q.radius_ratio},
+                          {"manifold", q.manifold()},
+                          {"seconds", seconds},
+                          {"warnings", r.warnings}});
+              return;
+            }
+            std::ostream& o = out();
+            o << printable(opt->out) << ": " << r.num_vertices() << " vertices, " << r.num_faces() << " faces ("
+              << recon::remesh_method_name(opt->remesh.method) << " from " << input.num_vertices()
+              << " vertices, target edge " << r.target_edge << ", " << r.passes << (r.passes == 1 ? " pass" : " passes")
+              << ")\n";
+            char buf[128];
+            std::snprintf(buf, sizeof buf, "min angle %.2f deg, angles in [30, 90] %.4f, radius ratio %.4f, %s\n",
+                          q.min_angle_deg, q.angles_30_90, q.radius_ratio, q.manifold() ? "manifold" : "not manifold");
+            o << buf << "seconds:";
+            for (const recon::RemeshStage& s : r.stages) {
+              std::snprintf(buf, sizeof buf, " %s %.3f", s.name.c_str(), s.seconds);
+              o << buf;
+            }
+            std::snprintf(buf, sizeof buf, ", total %.3f\n", total);
+            o << buf;
+          }};
+}
+
+}  // namespace geograd::cli

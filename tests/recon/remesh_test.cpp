@@ -1,0 +1,125 @@
+// recon::remesh (Isotropic) on real meshes and on inputs that need repair: the
+// result is manifold, closed where the input was, near the vertex budget, close
+// to the input, and better shaped than it.
+#include "geograd/recon/remesh.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "geograd/core/error.h"
+#include "geograd/recon/mesh_compare.h"
+#include "recon/test_meshes.h"
+
+namespace {
+
+using namespace geograd;
+using namespace geograd::testing;
+using recon::RemeshOptions;
+using recon::RemeshResult;
+
+const std::string kLibigl = std::string(GEOGRAD_SHARED_DATA) + "/libigl-tutorial-data/";
+
+io::TriangleSoup result_mesh(const RemeshResult& r) { return soup(r.vertices, r.faces, "remeshed"); }
+
+RemeshOptions budget(int64_t n) {
+  RemeshOptions o;
+  o.target_vertices = n;
+  return o;
+}
+
+// The checks every real mesh must pass at a budget of n vertices.
+void expect_good_remesh(const std::string& file, int64_t n) {
+  SCOPED_TRACE(file);
+  const io::TriangleSoup input = io::read_mesh(kLibigl + file);
+  const RemeshResult r = recon::remesh(input, budget(n));
+  const io::TriangleSoup out = result_mesh(r);
+  recon::CompareOptions co;
+  co.samples = 20000;
+  const recon::MeshComparison c = recon::compare_meshes(input, out, co);
+  EXPECT_TRUE(c.b.manifold());
+  EXPECT_EQ(c.b.closed(), c.a.closed());
+  EXPECT_EQ(c.b.components, c.a.components);
+  EXPECT_EQ(c.b.degenerate_faces, 0);
+  EXPECT_NEAR(static_cast<double>(r.num_vertices()), static_cast<double>(n), 0.1 * n) << r.passes << " passes";
+  EXPECT_LT(c.hausdorff, 0.01 * recon::bbox_diagonal(input));
+  EXPECT_GT(c.b.angles_30_90, c.a.angles_30_90);
+  EXPECT_GT(c.normal_consistency, 0.95);
+  ASSERT_EQ(r.stages.size(), 4u);
+  EXPECT_EQ(r.stages[2].name, "remesh");
+}
+
+// fandisk (7229 vertices of CAD tessellation, already 99.2% of its angles in [30, 90]) at a
+// finer budget; at 3000 its sharp features cost it that share (docs/results.md).
+TEST(Remesh, FandiskKeepsItsShapeAtTheVertexBudget) { expect_good_remesh("fandisk.off", 10000); }
+
+TEST(Remesh, BunnyKeepsItsShapeAtTheVertexBudget) { expect_good_remesh("bunny.off", 5000); }
+
+TEST(Remesh, TargetEdgeSetsTheEdgeLength) {
+  const io::TriangleSoup sphere = icosphere(3);  // edges about 0.16
+  RemeshOptions o;
+  o.target_edge = 0.1;
+  const RemeshResult r = recon::remesh(sphere, o);
+  EXPECT_EQ(r.passes, 1);
+  EXPECT_EQ(r.target_edge, 0.1);
+  double sum = 0;
+  int64_t n = 0;
+  for (int64_t f = 0; f < r.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = r.faces[3 * f + k], b = r.faces[3 * f + (k + 1) % 3];
+      double d2 = 0;
+      for (int i = 0; i < 3; ++i) d2 += std::pow(r.vertices[3 * a + i] - r.vertices[3 * b + i], 2);
+      sum += std::sqrt(d2);
+      ++n;
+    }
+  EXPECT_NEAR(sum / n, 0.1, 0.02);
+  EXPECT_TRUE(r.warnings.empty());
+}
+
+TEST(Remesh, RepairsWhatItCanAndSaysSo) {
+  // A sphere with a zero-area sliver (a vertex on an edge's midpoint) and a duplicate
+  // face, and a second component.
+  io::TriangleSoup m = concat(icosphere(2), tetrahedron(3));
+  m.faces.insert(m.faces.end(), m.faces.begin(), m.faces.begin() + 3);  // face 0 again
+  const RemeshResult r = recon::remesh(m, budget(300));
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.front().find("dropped 1 faces"), std::string::npos) << r.warnings.front();
+  const recon::MeshQuality q = recon::mesh_quality(result_mesh(r));
+  EXPECT_TRUE(q.manifold());
+  EXPECT_EQ(q.components, 2);
+}
+
+TEST(Remesh, NonManifoldInputIsSplitApartAndRemeshed) {
+  // Two tetrahedra sharing one vertex: CGAL gets them as two components.
+  io::TriangleSoup m = concat(tetrahedron(0), tetrahedron(-1));
+  for (int32_t& v : m.faces)
+    if (v == 5) v = 0;
+  const RemeshResult r = recon::remesh(m, budget(200));
+  bool split = false;
+  for (const std::string& w : r.warnings) split = split || w.find("split 1 vertices apart") != std::string::npos;
+  EXPECT_TRUE(split) << ::testing::PrintToString(r.warnings);
+  EXPECT_TRUE(recon::mesh_quality(result_mesh(r)).manifold());
+}
+
+TEST(Remesh, BadOptionsAndMeshesWithoutAreaAreErrors) {
+  const io::TriangleSoup m = box(0, 1);
+  RemeshOptions both = budget(100);
+  both.target_edge = 0.1;
+  EXPECT_THROW(recon::remesh(m, both), Error);
+  EXPECT_THROW(recon::remesh(m, budget(-1)), Error);
+  RemeshOptions steps;
+  steps.steps = 0;
+  EXPECT_THROW(recon::remesh(m, steps), Error);
+  RemeshOptions adaptive;
+  adaptive.adaptive = true;
+  EXPECT_THROW(recon::remesh(m, adaptive), Error);
+  EXPECT_THROW(recon::remesh(soup({0, 0, 0, 1, 0, 0, 2, 0, 0}, {0, 1, 2}, "line"), {}), Error);
+}
+
+TEST(Remesh, MethodNamesAreOneList) {
+  ASSERT_FALSE(recon::remesh_methods().empty());
+  EXPECT_EQ(recon::remesh_methods().front().first, "isotropic");
+  EXPECT_EQ(recon::remesh_method_name(recon::RemeshMethod::Isotropic), "isotropic");
+}
+
+}  // namespace
