@@ -23,7 +23,7 @@ const char* const kJsonLayout =
     "--json prints one object: the distances as numbers (chamfer_l1, chamfer_l2, hausdorff, normal_consistency, "
     "fscore, threshold, samples), and each per-mesh quantity as {\"a\": ..., \"b\": ...} (vertices, faces, "
     "degenerate_faces, min_angle_deg, angles_30_90, radius_ratio, manifold, boundary_loops, components, genus, "
-    "self_intersections). genus is null for a mesh with a non-manifold edge or vertex.";
+    "self_intersections). genus is null for a mesh with a non-manifold edge or vertex.\n";
 
 // One per-mesh row: its JSON key, its text label and how to show a value.
 struct Row {

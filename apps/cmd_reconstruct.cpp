@@ -4,7 +4,6 @@
 // its triangles.
 #include <chrono>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <ostream>
 
@@ -21,12 +20,6 @@ namespace {
 
 constexpr double kMaxVertices = 1e7;
 
-std::string method_list() {
-  std::string s;
-  for (const auto& [name, method] : recon::remesh_methods()) s += (s.empty() ? "" : ", ") + name;
-  return s;
-}
-
 void write_mesh(const std::string& path, const recon::RemeshResult& r) {
   if (io::lower_extension(path) == ".obj")
     io::write_obj(path, r.vertices, r.faces);
@@ -40,6 +33,7 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
   struct Options {
     std::string input, out;
     recon::RemeshOptions remesh;
+    std::string method = recon::remesh_method_name(recon::RemeshMethod::Isotropic);
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -55,9 +49,10 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
                   "mean edge length")
       ->check(number_in(4, kMaxVertices))
       ->excludes(edge);
-  std::map<std::string, recon::RemeshMethod> methods(recon::remesh_methods().begin(), recon::remesh_methods().end());
-  sub->add_option("--method", opt->remesh.method, "Remeshing method: " + method_list() + " (default isotropic)")
-      ->transform(CLI::CheckedTransformer(methods));
+  std::vector<std::string> names;
+  for (const auto& [name, method] : recon::remesh_methods()) names.push_back(name);
+  sub->add_option("--method", opt->method, "Remeshing method (default isotropic)")
+      ->check(CLI::IsMember(names));
   sub->add_option("--sharp-angle", opt->remesh.sharp_angle_deg,
                   "Edges whose faces turn by more than this many degrees are kept as features (default 60; 180: "
                   "none)")
@@ -68,6 +63,8 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
   sub->add_flag("--json", opt->json, "Print the summary as JSON");
   return {sub, [opt, &globals] {
             check_not_input(opt->out, {opt->input});
+            for (const auto& [name, method] : recon::remesh_methods())
+              if (name == opt->method) opt->remesh.method = method;
             const io::TriangleSoup input = io::read_mesh(opt->input, {io::PolygonPolicy::FanTriangulate});
             warn(globals, input.warnings);
             recon::RemeshResult r = recon::remesh(input, opt->remesh);
