@@ -54,7 +54,9 @@ void measure_triangles(const io::TriangleSoup& m, MeshQuality& q) {
     const int32_t* c = &m.faces[3 * f];
     const Eigen::Vector3d p[3] = {point(m, c[0]), point(m, c[1]), point(m, c[2])};
     const double twice_area = (p[1] - p[0]).cross(p[2] - p[0]).norm();
-    if (repeated_corner(c) || twice_area == 0) {
+    // Coincident corners are tested apart: with fused multiply-adds the cross
+    // product of two equal edges need not come out exactly 0.
+    if (repeated_corner(c) || p[0] == p[1] || p[1] == p[2] || p[0] == p[2] || twice_area == 0) {
       ++q.degenerate_faces;
       continue;
     }

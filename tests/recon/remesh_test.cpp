@@ -77,13 +77,12 @@ TEST(Remesh, TargetEdgeSetsTheEdgeLength) {
 }
 
 TEST(Remesh, RepairsWhatItCanAndSaysSo) {
-  // A sphere with a zero-area sliver (a vertex on an edge's midpoint) and a duplicate
-  // face, and a second component.
+  // A sphere with a duplicate face, and a second component.
   io::TriangleSoup m = concat(icosphere(2), tetrahedron(3));
   m.faces.insert(m.faces.end(), m.faces.begin(), m.faces.begin() + 3);  // face 0 again
   const RemeshResult r = recon::remesh(m, budget(300));
   ASSERT_FALSE(r.warnings.empty());
-  EXPECT_NE(r.warnings.front().find("dropped 1 faces"), std::string::npos) << r.warnings.front();
+  EXPECT_NE(r.warnings.front().find("dropped 1 repeated faces"), std::string::npos) << r.warnings.front();
   const recon::MeshQuality q = recon::mesh_quality(result_mesh(r));
   EXPECT_TRUE(q.manifold());
   EXPECT_EQ(q.components, 2);

@@ -26,10 +26,11 @@
 //   a Klein bottle reports what a torus would.
 //   self_intersections: the pairs of faces that intersect other than in a shared
 //   edge or vertex (CGAL Polygon_mesh_processing::self_intersections, exact
-//   predicates), on the mesh with duplicate vertices merged and faces with a
-//   repeated corner left out; CGAL needs a manifold graph, so the vertices of a
-//   non-manifold edge or vertex are split apart first, and the faces that met
-//   only there count as intersecting.
+//   predicates), with faces with a repeated corner left out and boundary edges
+//   at the same positions glued; CGAL needs a manifold graph, so the vertices of
+//   a non-manifold edge or vertex are split apart first, and the faces that met
+//   only there count as intersecting, as do faces meeting at two vertices that
+//   share a position.
 // Degenerate faces (a repeated corner, or zero area) are counted, never a crash.
 #include <cstdint>
 
@@ -40,7 +41,7 @@ namespace geograd::recon {
 struct MeshQuality {
   int64_t vertices = 0;
   int64_t faces = 0;
-  int64_t degenerate_faces = 0;  // zero area (a repeated corner included)
+  int64_t degenerate_faces = 0;  // zero area: a repeated corner, two corners at one position, or collinear
   double min_angle_deg = 0;      // 0 when no face has area
   double angles_30_90 = 0;
   double radius_ratio = 0;

@@ -9,9 +9,12 @@
 // stay on their polylines, are split and collapsed only along them, and their
 // corners (vertices with other than two constrained edges) do not move.
 // Before remeshing, the input is repaired as CGAL requires, each repair reported
-// in RemeshResult::warnings: duplicate vertices merged, faces with a repeated
-// corner or repeated faces dropped, non-manifold edges and vertices split apart,
-// faces reoriented consistently, zero-area faces removed. Several connected
+// in RemeshResult::warnings: faces with a repeated corner or repeated faces
+// dropped, non-manifold edges and vertices split apart, faces reoriented
+// consistently, boundary edges at the same positions glued, zero-area faces
+// removed (vertices at one position are otherwise kept apart, as the file has
+// them). Where the input folds sharply on itself, edges shorter than 1/100 of the
+// target are collapsed after remeshing. Several connected
 // components are remeshed together (each keeps its own surface).
 //
 // Resolution: target_edge, or target_vertices (about that many vertices: the

@@ -88,6 +88,34 @@ void mark_features(SurfaceMesh& mesh, double sharp_angle_deg, double target_edge
   }
 }
 
+// Collapses every edge shorter than min_length whose collapse keeps the mesh
+// manifold (the link condition), to the midpoint, or onto a corner. Isotropic
+// remeshing leaves such edges where the input folds sharply on itself (a small
+// tent in a scan, two sheets split apart at a non-manifold vertex): it refuses
+// collapses there that would turn faces over, and projection pulls the vertices
+// together; what is left are slivers of a hundredth of a degree.
+void collapse_tiny_edges(SurfaceMesh& mesh, double min_length) {
+  auto corner = mesh.property_map<Vertex, bool>(kVertexCorner).first;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Edge e : mesh.edges()) {
+      if (mesh.is_removed(e)) continue;
+      const auto h = mesh.halfedge(e);
+      const Vertex a = mesh.source(h), b = mesh.target(h);
+      if (PMP::edge_length(h, mesh) >= min_length || (corner[a] && corner[b]) ||
+          !CGAL::Euler::does_satisfy_link_condition(e, mesh))
+        continue;
+      const Point p = corner[a] ? mesh.point(a) : corner[b] ? mesh.point(b) : CGAL::midpoint(mesh.point(a), mesh.point(b));
+      const bool keep_corner = corner[a] || corner[b];
+      const Vertex kept = CGAL::Euler::collapse_edge(e, mesh);
+      mesh.point(kept) = p;
+      corner[kept] = keep_corner;
+      changed = true;
+    }
+  }
+  mesh.collect_garbage();
+}
+
 // One remeshing of a copy of `input` (its feature maps come along) at edge length L.
 SurfaceMesh remesh_once(const SurfaceMesh& input, double L, int steps) {
   SurfaceMesh mesh = input;
@@ -103,7 +131,7 @@ SurfaceMesh remesh_once(const SurfaceMesh& input, double L, int steps) {
                                .vertex_is_constrained_map(corner)
                                .protect_constraints(false)
                                .relax_constraints(true));
-  mesh.collect_garbage();
+  collapse_tiny_edges(mesh, L / 100);
   return mesh;
 }
 

@@ -4,6 +4,7 @@
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/stitch_borders.h>
 
 #include <cstddef>
 
@@ -18,31 +19,37 @@ SurfaceMesh to_surface_mesh(const io::TriangleSoup& soup, std::vector<std::strin
   points.reserve(static_cast<size_t>(soup.num_vertices()));
   for (int64_t v = 0; v < soup.num_vertices(); ++v)
     points.emplace_back(soup.vertices[3 * v], soup.vertices[3 * v + 1], soup.vertices[3 * v + 2]);
-  std::vector<std::vector<std::size_t>> polygons(static_cast<size_t>(soup.num_faces()));
-  for (int64_t f = 0; f < soup.num_faces(); ++f)
-    polygons[f] = {static_cast<std::size_t>(soup.faces[3 * f]), static_cast<std::size_t>(soup.faces[3 * f + 1]),
-                   static_cast<std::size_t>(soup.faces[3 * f + 2])};
-
-  const size_t points_in = points.size(), polygons_in = polygons.size();
-  PMP::repair_polygon_soup(points, polygons);
-  if (points.size() < points_in)
-    repairs.push_back(soup.source + ": merged or dropped " + std::to_string(points_in - points.size()) +
-                      " vertices (duplicate positions, or in no face)");
-  if (polygons.size() < polygons_in)
-    repairs.push_back(soup.source + ": dropped " + std::to_string(polygons_in - polygons.size()) +
-                      " faces (a repeated corner, or a repeated face)");
+  std::vector<std::vector<std::size_t>> polygons;
+  polygons.reserve(static_cast<size_t>(soup.num_faces()));
+  int64_t repeated = 0;
+  for (int64_t f = 0; f < soup.num_faces(); ++f) {
+    const int32_t* c = &soup.faces[3 * f];
+    if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) {
+      ++repeated;
+      continue;
+    }
+    polygons.push_back({static_cast<std::size_t>(c[0]), static_cast<std::size_t>(c[1]), static_cast<std::size_t>(c[2])});
+  }
+  if (repeated > 0)
+    repairs.push_back(soup.source + ": dropped " + std::to_string(repeated) + " faces with a repeated corner");
+  // Vertices at one position stay apart, as the file has them (a closed mesh may
+  // touch itself); only boundaries are glued below (stitch_borders).
+  const size_t duplicates = PMP::merge_duplicate_polygons_in_polygon_soup(points, polygons);
+  if (duplicates > 0)
+    repairs.push_back(soup.source + ": dropped " + std::to_string(duplicates) + " repeated faces");
   GEOGRAD_CHECK(!polygons.empty(), soup.source, ": no faces left after dropping the invalid ones");
+  PMP::remove_isolated_points_in_polygon_soup(points, polygons);
 
-  const size_t points_repaired = points.size();
+  const size_t points_in = points.size();
   const std::vector<std::vector<std::size_t>> before = polygons;
   if (!PMP::orient_polygon_soup(points, polygons))
-    repairs.push_back(soup.source + ": split " + std::to_string(points.size() - points_repaired) +
+    repairs.push_back(soup.source + ": split " + std::to_string(points.size() - points_in) +
                       " vertices apart (non-manifold edges or vertices, or faces no orientation agrees with)");
   size_t flipped = 0;
   for (size_t i = 0; i < polygons.size(); ++i) {
     // A face that got a split-off vertex changed for that reason, not (only) its orientation.
     bool original = true;
-    for (std::size_t v : polygons[i]) original = original && v < points_repaired;
+    for (std::size_t v : polygons[i]) original = original && v < points_in;
     flipped += original && polygons[i] != before[i];
   }
   if (flipped > 0)
@@ -51,6 +58,14 @@ SurfaceMesh to_surface_mesh(const io::TriangleSoup& soup, std::vector<std::strin
                 ": the faces do not form a mesh CGAL can use, even after repair");
   SurfaceMesh mesh;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+  // Boundary edges with the same end positions are one edge written twice (a
+  // seam, a soup of separate triangles): glued where that keeps the mesh manifold.
+  const std::size_t stitched = PMP::stitch_borders(mesh);
+  if (stitched > 0) {
+    mesh.collect_garbage();
+    repairs.push_back(soup.source + ": glued " + std::to_string(stitched) +
+                      " pairs of boundary edges at the same positions");
+  }
   return mesh;
 }
 
