@@ -5,6 +5,7 @@
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -116,6 +117,34 @@ void collapse_tiny_edges(SurfaceMesh& mesh, double min_length) {
   mesh.collect_garbage();
 }
 
+double smallest_angle(const Point& a, const Point& b, const Point& c) {
+  return std::min({CGAL::approximate_angle(b, a, c), CGAL::approximate_angle(a, b, c), CGAL::approximate_angle(a, c, b)});
+}
+
+// Flips each edge facing an angle above 150 degrees (a cap) where the flip raises
+// the smallest angle of its two faces without turning either over. Isotropic
+// remeshing flips for valence only, and leaves caps where a feature line bends
+// slightly between three of its vertices.
+void flip_caps(SurfaceMesh& mesh) {
+  auto feature = mesh.property_map<Edge, bool>(kEdgeFeature).first;
+  for (Edge e : mesh.edges()) {
+    if (feature[e] || mesh.is_border(e)) continue;
+    const auto h = mesh.halfedge(e), o = mesh.opposite(h);
+    const Vertex a = mesh.source(h), b = mesh.target(h), c = mesh.target(mesh.next(h)), d = mesh.target(mesh.next(o));
+    const Point &pa = mesh.point(a), &pb = mesh.point(b), &pc = mesh.point(c), &pd = mesh.point(d);
+    if (std::max(CGAL::approximate_angle(pa, pc, pb), CGAL::approximate_angle(pa, pd, pb)) < 150) continue;
+    if (CGAL::halfedge(c, d, mesh).second) continue;  // the flipped edge exists: the flip would not be manifold
+    const auto n1 = CGAL::normal(pa, pb, pc), n2 = CGAL::normal(pb, pa, pd);
+    const auto m1 = CGAL::normal(pa, pd, pc), m2 = CGAL::normal(pb, pc, pd);
+    const auto n = n1 + n2;
+    if (n * m1 <= 0 || n * m2 <= 0) continue;  // would turn a face over
+    if (std::min(smallest_angle(pa, pd, pc), smallest_angle(pb, pc, pd)) <=
+        std::min(smallest_angle(pa, pb, pc), smallest_angle(pb, pa, pd)))
+      continue;
+    CGAL::Euler::flip_edge(h, mesh);
+  }
+}
+
 // One remeshing of a copy of `input` (its feature maps come along) at edge length L.
 SurfaceMesh remesh_once(const SurfaceMesh& input, double L, int steps) {
   SurfaceMesh mesh = input;
@@ -132,6 +161,7 @@ SurfaceMesh remesh_once(const SurfaceMesh& input, double L, int steps) {
                                .protect_constraints(false)
                                .relax_constraints(true));
   collapse_tiny_edges(mesh, L / 100);
+  flip_caps(mesh);
   return mesh;
 }
 
