@@ -1,7 +1,7 @@
 // geograd reconstruct INPUT --out OUT.(ply|obj) [--target-edge L | --vertices N]
 // [--method M] [--steps K] [--seed S] [--json]: remeshes INPUT (recon/remesh.h)
-// and writes the result, with its size, the time of each stage and the shape of
-// its triangles.
+// and writes the result, with its size, the time of each stage, the shape of
+// its triangles and its self-intersecting face pairs.
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -92,6 +92,7 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
                           {"angles_30_90", q.angles_30_90},
                           {"radius_ratio", q.radius_ratio},
                           {"manifold", q.manifold()},
+                          {"self_intersections", q.self_intersections},
                           {"seconds", seconds},
                           {"warnings", r.warnings}});
               return;
@@ -102,8 +103,10 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
               << " vertices, target edge " << r.target_edge << ", " << r.passes << (r.passes == 1 ? " pass" : " passes")
               << ")\n";
             char buf[128];
-            std::snprintf(buf, sizeof buf, "min angle %.2f deg, angles in [30, 90] %.4f, radius ratio %.4f, %s\n",
-                          q.min_angle_deg, q.angles_30_90, q.radius_ratio, q.manifold() ? "manifold" : "not manifold");
+            std::snprintf(buf, sizeof buf,
+                          "min angle %.2f deg, angles in [30, 90] %.4f, radius ratio %.4f, %s, %lld self-intersections\n",
+                          q.min_angle_deg, q.angles_30_90, q.radius_ratio, q.manifold() ? "manifold" : "not manifold",
+                          static_cast<long long>(q.self_intersections));
             o << buf << "seconds:";
             for (const recon::RemeshStage& s : r.stages) {
               std::snprintf(buf, sizeof buf, " %s %.3f", s.name.c_str(), s.seconds);
