@@ -51,13 +51,17 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
       ->excludes(edge);
   std::vector<std::string> names;
   for (const auto& [name, method] : recon::remesh_methods()) names.push_back(name);
-  sub->add_option("--method", opt->method, "Remeshing method (default isotropic)")
+  sub->add_option("--method", opt->method,
+                  "Remeshing method: isotropic (CGAL's isotropic remeshing, the baseline; default) or dsr "
+                  "(differentiable surface triangulation, chart by chart)")
       ->check(CLI::IsMember(names));
   sub->add_option("--sharp-angle", opt->remesh.sharp_angle_deg,
                   "Edges whose faces turn by more than this many degrees are kept as features (default 60; 180: "
                   "none)")
       ->check(number_in(0, 180));
-  sub->add_option("--steps", opt->remesh.steps, "Remeshing rounds (default 5)")->check(number_in(1, 100));
+  sub->add_option("--steps", opt->remesh.steps,
+                  "isotropic: remeshing rounds (default 5); dsr: optimisation steps per chart (default 300)")
+      ->check(number_in(1, 100000));
   sub->add_option("--seed", opt->remesh.seed, "Seed, for methods that draw random numbers (default 0)")
       ->check(seed_value());
   sub->add_flag("--json", opt->json, "Print the summary as JSON");
@@ -65,6 +69,7 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
             check_not_input(opt->out, {opt->input});
             for (const auto& [name, method] : recon::remesh_methods())
               if (name == opt->method) opt->remesh.method = method;
+            opt->remesh.progress = [&globals](const std::string& line) { log(globals) << line << std::endl; };
             const io::TriangleSoup input = io::read_mesh(opt->input, {io::PolygonPolicy::FanTriangulate});
             warn(globals, input.warnings);
             recon::RemeshResult r = recon::remesh(input, opt->remesh);

@@ -4,13 +4,49 @@
 #include <cmath>
 
 #include "cgal/cgal_recon.h"
+#include "dsr_remesh.h"
 #include "geograd/core/error.h"
 
 namespace geograd::recon {
+namespace {
+
+RemeshOptions with_steps(RemeshOptions options, int default_steps) {
+  if (options.steps == 0) options.steps = default_steps;
+  return options;
+}
+
+// The edge length options ask for: given, or for about target_vertices vertices
+// (equilateral triangles of side L have area sqrt(3)/4 L^2, and a closed mesh has
+// V = F / 2), or the input's mean edge length.
+double target_edge_of(const io::TriangleSoup& mesh, const RemeshOptions& options) {
+  if (options.target_edge > 0) return options.target_edge;
+  double area = 0, edges = 0;
+  for (int64_t f = 0; f < mesh.num_faces(); ++f) {
+    const double* p[3];
+    for (int k = 0; k < 3; ++k) p[k] = &mesh.vertices[3 * mesh.faces[3 * f + k]];
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; ++k) e1[k] = p[1][k] - p[0][k], e2[k] = p[2][k] - p[0][k];
+    area += 0.5 * std::sqrt(std::pow(e1[1] * e2[2] - e1[2] * e2[1], 2) + std::pow(e1[2] * e2[0] - e1[0] * e2[2], 2) +
+                            std::pow(e1[0] * e2[1] - e1[1] * e2[0], 2));
+    for (int k = 0; k < 3; ++k) {
+      const double* a = p[k];
+      const double* b = p[(k + 1) % 3];
+      edges += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+    }
+  }
+  const double L = options.target_vertices > 0
+                       ? std::sqrt(2 * area / (std::sqrt(3.0) * static_cast<double>(options.target_vertices)))
+                       : edges / (3.0 * static_cast<double>(mesh.num_faces()));
+  GEOGRAD_CHECK(L > 0 && std::isfinite(L), mesh.source, ": remesh: the mesh has no area");
+  return L;
+}
+
+}  // namespace
 
 const std::vector<std::pair<std::string, RemeshMethod>>& remesh_methods() {
   static const std::vector<std::pair<std::string, RemeshMethod>> methods = {
       {"isotropic", RemeshMethod::Isotropic},
+      {"dsr", RemeshMethod::Dsr},
   };
   return methods;
 }
@@ -30,7 +66,7 @@ RemeshResult remesh(const io::TriangleSoup& mesh, const RemeshOptions& options) 
                 " vertices (give one above 0, or 0 for none)");
   GEOGRAD_CHECK(options.target_edge == 0 || options.target_vertices == 0, mesh.source,
                 ": remesh: a target edge length and a vertex count are both given; give one");
-  GEOGRAD_CHECK(options.steps >= 1, mesh.source, ": remesh: ", options.steps, " steps (need at least 1)");
+  GEOGRAD_CHECK(options.steps >= 0, mesh.source, ": remesh: ", options.steps, " steps (0 for the method's default)");
   GEOGRAD_CHECK(std::isfinite(options.sharp_angle_deg) && options.sharp_angle_deg >= 0 &&
                     options.sharp_angle_deg <= 180,
                 mesh.source, ": remesh: sharp-edge angle ", options.sharp_angle_deg, " is not in [0, 180] degrees");
@@ -43,7 +79,11 @@ RemeshResult remesh(const io::TriangleSoup& mesh, const RemeshOptions& options) 
     case RemeshMethod::Isotropic:
       GEOGRAD_CHECK(!options.adaptive, mesh.source, ": remesh: the ", method,
                     " method makes uniform edges; adaptive sizing needs another method");
-      return cgal::isotropic_remesh(mesh, options);
+      return cgal::isotropic_remesh(mesh, with_steps(options, 5));
+    case RemeshMethod::Dsr:
+      GEOGRAD_CHECK(!options.adaptive, mesh.source, ": remesh: adaptive sizing is not implemented for ", method,
+                    " yet");
+      return dsr_remesh(mesh, with_steps(options, 300), target_edge_of(mesh, options));
   }
   GEOGRAD_CHECK(false, "remesh: method ", method, " has no implementation");
   return {};  // not reached

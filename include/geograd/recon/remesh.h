@@ -1,6 +1,15 @@
 #pragma once
 // Remeshing a triangle mesh to a given resolution with well-shaped triangles.
 //
+// RemeshMethod::Dsr is Differentiable Surface Triangulation (Rakotosaona et al.
+// 2021) with a vertex budget: the mesh is cut into charts (recon/charts.h), their
+// shared boundaries are sampled once at the target edge length
+// (recon/chart_boundaries.h), each chart's interior is resampled and optimised
+// (recon/chart_remesh.h; charts in parallel, one thread each) and the charts are
+// stitched along the shared samples. Faces no chart took are kept as they are (a
+// warning says how many and why); a chart the optimisation cannot tile is filled
+// from its boundary samples alone (a warning names it).
+//
 // RemeshMethod::Isotropic is the baseline: CGAL's isotropic remeshing
 // (Polygon_mesh_processing::isotropic_remeshing: split edges longer than 4/3 of
 // the target, collapse those shorter than 4/5, flip towards valence 6, tangential
@@ -24,6 +33,7 @@
 //
 // Deterministic: the same input and options give the same mesh.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,7 +42,7 @@
 
 namespace geograd::recon {
 
-enum class RemeshMethod { Isotropic };
+enum class RemeshMethod { Isotropic, Dsr };
 
 // Every method by its command-line name, in --help order: the one list the CLI
 // reads.
@@ -45,8 +55,11 @@ struct RemeshOptions {
   int64_t target_vertices = 0;  // > 0: about this many vertices (not with target_edge)
   bool adaptive = false;        // edge length following curvature (not Isotropic: it is uniform)
   uint64_t seed = 0;            // for methods that draw random numbers (Isotropic draws none)
-  int steps = 5;                // Isotropic: rounds of split / collapse / flip / relax
-  double sharp_angle_deg = 60;  // edges whose faces turn by more are kept as features
+  int steps = 0;                // 0: the method's default. Isotropic: rounds of split / collapse / flip /
+                                // relax (5); Dsr: Adam steps per chart (300)
+  double sharp_angle_deg = 60;  // edges whose faces turn by more are kept as features (Isotropic)
+  // Called with a line of progress (Dsr: as each chart is done, with an ETA); may be empty.
+  std::function<void(const std::string&)> progress;
 };
 
 struct RemeshStage {

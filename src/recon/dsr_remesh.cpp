@@ -1,0 +1,137 @@
+#include "dsr_remesh.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <string>
+
+#include "geograd/core/error.h"
+#include "geograd/core/parallel.h"
+#include "geograd/recon/chart_boundaries.h"
+#include "geograd/recon/chart_remesh.h"
+#include "geograd/recon/charts.h"
+
+namespace geograd::recon {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Ear clipping of a simple counter-clockwise polygon (n x 2): the fallback for a
+// chart the optimisation could not tile, so the atlas still closes.
+std::vector<int32_t> ear_clip(const std::vector<double>& p) {
+  std::vector<int32_t> left(p.size() / 2), faces;
+  for (size_t i = 0; i < left.size(); ++i) left[i] = static_cast<int32_t>(i);
+  auto cross = [&](int32_t a, int32_t b, int32_t c) {
+    return (p[2 * b] - p[2 * a]) * (p[2 * c + 1] - p[2 * a + 1]) - (p[2 * b + 1] - p[2 * a + 1]) * (p[2 * c] - p[2 * a]);
+  };
+  while (left.size() > 3) {
+    bool clipped = false;
+    for (size_t i = 0; i < left.size() && !clipped; ++i) {
+      const int32_t a = left[(i + left.size() - 1) % left.size()], b = left[i], c = left[(i + 1) % left.size()];
+      if (cross(a, b, c) <= 0) continue;
+      bool empty = true;
+      for (int32_t q : left)
+        if (q != a && q != b && q != c && cross(a, b, q) >= 0 && cross(b, c, q) >= 0 && cross(c, a, q) >= 0) empty = false;
+      if (!empty) continue;
+      faces.insert(faces.end(), {a, b, c});
+      left.erase(left.begin() + static_cast<std::ptrdiff_t>(i));
+      clipped = true;
+    }
+    GEOGRAD_CHECK(clipped, "ear clipping: the polygon is not simple");
+  }
+  faces.insert(faces.end(), left.begin(), left.end());
+  return faces;
+}
+
+}  // namespace
+
+RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& options, double target_edge) {
+  RemeshResult out;
+  out.target_edge = target_edge;
+  out.passes = 1;
+  auto t = Clock::now();
+  const Charts charts = make_charts(mesh);
+  out.stages.push_back({"charts", seconds_since(t)});
+  GEOGRAD_CHECK(!charts.charts.empty(), mesh.source, ": remesh: no chart could be made (",
+                charts.failed.empty() ? std::string("no faces") : charts.failed.front().reason, ")");
+  for (const FailedChart& f : charts.failed)
+    out.warnings.push_back(std::to_string(f.faces.size()) + " faces kept as they are: " + f.reason);
+
+  t = Clock::now();
+  const ChartBoundaries boundaries = sample_chart_boundaries(mesh, charts, target_edge);
+  out.stages.push_back({"boundaries", seconds_since(t)});
+
+  t = Clock::now();
+  const int64_t n = static_cast<int64_t>(charts.charts.size());
+  std::vector<ChartRemeshResult> pieces(static_cast<size_t>(n));
+  std::vector<std::string> failures(static_cast<size_t>(n));
+  std::mutex progress_mutex;
+  int64_t done = 0;
+  const auto optimisation_start = Clock::now();
+  parallel_for_each(n, [&](int64_t c) {
+    const Chart& chart = charts.charts[c];
+    ChartDomain d;
+    d.uv = chart.uv;
+    d.faces = chart.triangles;
+    for (int32_t v : chart.vertices) d.xyz.insert(d.xyz.end(), mesh.vertices.begin() + 3 * v, mesh.vertices.begin() + 3 * v + 3);
+    d.boundary_uv = boundaries.chart_uv[c];
+    for (int32_t s : boundaries.chart_samples[c])
+      d.boundary_xyz.insert(d.boundary_xyz.end(), boundaries.samples.begin() + 3 * s, boundaries.samples.begin() + 3 * s + 3);
+    ChartRemeshOptions o;
+    o.target_edge = target_edge;
+    o.steps = options.steps;
+    o.seed = options.seed + static_cast<uint64_t>(c);
+    try {
+      pieces[c] = remesh_chart(d, o);
+    } catch (const Error& e) {
+      failures[c] = e.what();
+      pieces[c].uv = d.boundary_uv;
+      pieces[c].xyz = d.boundary_xyz;
+      pieces[c].faces = ear_clip(d.boundary_uv);
+    }
+    if (!options.progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    const double elapsed = seconds_since(optimisation_start);
+    char line[160];
+    std::snprintf(line, sizeof line, "chart %lld/%lld: %zu vertices, %zu faces%s; %.1f s, ETA %.0f s",
+                  static_cast<long long>(done), static_cast<long long>(n), pieces[c].xyz.size() / 3,
+                  pieces[c].faces.size() / 3, failures[c].empty() ? "" : " (filled from its boundary)", elapsed,
+                  elapsed / static_cast<double>(done) * static_cast<double>(n - done));
+    options.progress(line);
+  });
+  out.stages.push_back({"optimisation", seconds_since(t)});
+  for (int64_t c = 0; c < n; ++c)
+    if (!failures[c].empty())
+      out.warnings.push_back("chart " + std::to_string(c) + " filled without interior vertices: " + failures[c]);
+
+  t = Clock::now();
+  out.vertices = boundaries.samples;
+  auto add_vertex = [&](const double* x) {
+    out.vertices.insert(out.vertices.end(), x, x + 3);
+    return static_cast<int32_t>(out.vertices.size() / 3 - 1);
+  };
+  for (int64_t c = 0; c < n; ++c) {
+    const std::vector<int32_t>& samples = boundaries.chart_samples[c];
+    const ChartRemeshResult& r = pieces[c];
+    std::vector<int32_t> id(r.xyz.size() / 3);
+    for (size_t i = 0; i < id.size(); ++i) id[i] = i < samples.size() ? samples[i] : add_vertex(&r.xyz[3 * i]);
+    for (int32_t v : r.faces) out.faces.push_back(id[v]);
+  }
+  std::vector<int32_t> kept(static_cast<size_t>(mesh.num_vertices()), -1);
+  for (int64_t f = 0; f < mesh.num_faces(); ++f) {
+    if (charts.face_chart[f] >= 0) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int32_t v = mesh.faces[3 * f + k];
+      if (kept[v] < 0) kept[v] = boundaries.vertex_sample[v] >= 0 ? boundaries.vertex_sample[v] : add_vertex(&mesh.vertices[3 * v]);
+      out.faces.push_back(kept[v]);
+    }
+  }
+  out.stages.push_back({"stitching", seconds_since(t)});
+  return out;
+}
+
+}  // namespace geograd::recon
