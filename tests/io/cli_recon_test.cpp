@@ -81,6 +81,7 @@ TEST_F(CliRecon, CompareRefusesBadInputs) {
 }
 
 TEST_F(CliRecon, ReconstructWritesAMeshNearTheBudget) {
+  if (!std::filesystem::exists(kFandisk)) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;
   const std::string out = dir.file("fandisk.obj");
   const Outcome r = run("reconstruct " + quoted(kFandisk) + " --out " + quoted(out) + " --vertices 2000 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "geograd/core/error.h"
 #include "geograd/recon/mesh_compare.h"
@@ -31,6 +32,7 @@ RemeshOptions budget(int64_t n) {
 // The checks every real mesh must pass at a budget of n vertices.
 void expect_good_remesh(const std::string& file, int64_t n) {
   SCOPED_TRACE(file);
+  if (!std::filesystem::exists(kLibigl + file)) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;
   const io::TriangleSoup input = io::read_mesh(kLibigl + file);
   const RemeshResult r = recon::remesh(input, budget(n));
   const io::TriangleSoup out = result_mesh(r);
