@@ -13,6 +13,7 @@
 #include "geograd/core/random.h"
 #include "geograd/ops/ops.h"
 #include "geograd/optim/adam.h"
+#include "geograd/recon/constrained_triangulation.h"
 #include "geograd/recon/inclusion_score.h"
 #include "geograd/recon/lift.h"
 #include "geograd/recon/regular_triangulation.h"
@@ -148,9 +149,8 @@ Frame make_frame(const std::vector<double>& p, const std::vector<double>& w, int
                  const std::vector<double>& poly) {
   const int64_t n = static_cast<int64_t>(w.size());
   Frame f;
-  InclusionOptions o;
-  o.neighbours = 24, o.candidates = 96;
-  f.candidates = inclusion_candidates(Tensor::from_vector(p, Shape{n, 2}), Tensor::from_vector(w, Shape{n}), o);
+  f.candidates = inclusion_candidates(Tensor::from_vector(p, Shape{n, 2}), Tensor::from_vector(w, Shape{n}),
+                                      chart_inclusion_options());
   const int64_t K = f.candidates.neighbours.size(1), T = f.candidates.pairs.size(1);
   const int32_t *nb = f.candidates.neighbours.data<int32_t>(), *pq = f.candidates.pairs.data<int32_t>();
   std::vector<int32_t> corners(3 * n * T);
@@ -191,9 +191,8 @@ Tensor column(const Tensor& x, int64_t c) { return slice(x, 1, c, c + 1); }
 // | |cos| - 1/2 |), each weighted by the score; and the repulsion of interior points
 // from their nearest boundary edge.
 Tensor chart_loss(const Tensor& points, const Tensor& weights, const Frame& f, const ChartMesh& chart, int64_t b) {
-  InclusionOptions o;
-  o.sharpness = kSharpness;
-  const Tensor s = reshape(inclusion_score(points, clamp(abs(weights), 0, kMaxWeight), f.candidates, o), {-1});
+  const Tensor s =
+      reshape(inclusion_score(points, clamp(abs(weights), 0, kMaxWeight), f.candidates, chart_inclusion_options()), {-1});
   const Tensor xyz = chart.lift_points(points, f.faces);
   const Tensor shape = triangle_shape(xyz, f.corners);
   const Tensor area2 = reshape(column(shape, 0), {-1});
@@ -222,6 +221,12 @@ std::vector<int32_t> inside_faces(const std::vector<int32_t>& tris, const std::v
 }
 
 }  // namespace
+
+InclusionOptions chart_inclusion_options() {
+  InclusionOptions o;
+  o.neighbours = 16, o.candidates = 48, o.sharpness = kSharpness;
+  return o;
+}
 
 std::string check_tiling(const std::vector<double>& uv, int64_t b, const std::vector<int32_t>& faces) {
   std::map<std::pair<int32_t, int32_t>, int> directed;
@@ -269,7 +274,6 @@ ChartRemeshResult remesh_chart(const ChartDomain& domain, const ChartRemeshOptio
   // Points: the boundary (frozen), then the interior samples; weights 0.1 +- 0.05.
   std::vector<double> interior = seed_interior(d.boundary_uv, chart, options.seed);
   const int64_t n = b + static_cast<int64_t>(interior.size() / 2);
-  GEOGRAD_CHECK(n >= 3, "remesh_chart: the chart is too small for its target edge length");
   std::vector<double> p0 = d.boundary_uv;
   p0.insert(p0.end(), interior.begin(), interior.end());
   Rng rng(options.seed ^ 0x5eedu);
@@ -305,14 +309,17 @@ ChartRemeshResult remesh_chart(const ChartDomain& domain, const ChartRemeshOptio
   {
     NoGradGuard no_grad;
     const Tensor pt = Tensor::from_vector(p, Shape{n, 2}), wt = Tensor::from_vector(w, Shape{n});
-    InclusionOptions o;
-    o.neighbours = 24, o.candidates = 96, o.sharpness = kSharpness;
-    const InclusionCandidates c = inclusion_candidates(pt, wt, o);
-    faces = inside_faces(soft_triangles(pt, inclusion_score(pt, wt, c, o), c).triangles, p, d.boundary_uv);
+    const InclusionCandidates c = inclusion_candidates(pt, wt, chart_inclusion_options());
+    faces = inside_faces(soft_triangles(pt, inclusion_score(pt, wt, c, chart_inclusion_options()), c).triangles, p,
+                         d.boundary_uv);
   }
   if (!check_tiling(p, b, faces).empty()) {
     result.exact_fallback = true;
     faces = inside_faces(regular_triangulation(p, w).triangles, p, d.boundary_uv);
+  }
+  if (!check_tiling(p, b, faces).empty()) {
+    result.constrained_fallback = true;
+    faces = constrained_delaunay(p, b);
     const std::string problem = check_tiling(p, b, faces);
     GEOGRAD_CHECK(problem.empty(), "remesh_chart: no triangulation tiles the chart (", problem, ")");
   }

@@ -11,6 +11,7 @@
 #include "geograd/recon/chart_boundaries.h"
 #include "geograd/recon/chart_remesh.h"
 #include "geograd/recon/charts.h"
+#include "geograd/recon/constrained_triangulation.h"
 
 namespace geograd::recon {
 namespace {
@@ -18,33 +19,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// Ear clipping of a simple counter-clockwise polygon (n x 2): the fallback for a
-// chart the optimisation could not tile, so the atlas still closes.
-std::vector<int32_t> ear_clip(const std::vector<double>& p) {
-  std::vector<int32_t> left(p.size() / 2), faces;
-  for (size_t i = 0; i < left.size(); ++i) left[i] = static_cast<int32_t>(i);
-  auto cross = [&](int32_t a, int32_t b, int32_t c) {
-    return (p[2 * b] - p[2 * a]) * (p[2 * c + 1] - p[2 * a + 1]) - (p[2 * b + 1] - p[2 * a + 1]) * (p[2 * c] - p[2 * a]);
-  };
-  while (left.size() > 3) {
-    bool clipped = false;
-    for (size_t i = 0; i < left.size() && !clipped; ++i) {
-      const int32_t a = left[(i + left.size() - 1) % left.size()], b = left[i], c = left[(i + 1) % left.size()];
-      if (cross(a, b, c) <= 0) continue;
-      bool empty = true;
-      for (int32_t q : left)
-        if (q != a && q != b && q != c && cross(a, b, q) >= 0 && cross(b, c, q) >= 0 && cross(c, a, q) >= 0) empty = false;
-      if (!empty) continue;
-      faces.insert(faces.end(), {a, b, c});
-      left.erase(left.begin() + static_cast<std::ptrdiff_t>(i));
-      clipped = true;
-    }
-    GEOGRAD_CHECK(clipped, "ear clipping: the polygon is not simple");
-  }
-  faces.insert(faces.end(), left.begin(), left.end());
-  return faces;
-}
 
 }  // namespace
 
@@ -90,7 +64,7 @@ RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& optio
       failures[c] = e.what();
       pieces[c].uv = d.boundary_uv;
       pieces[c].xyz = d.boundary_xyz;
-      pieces[c].faces = ear_clip(d.boundary_uv);
+      pieces[c].faces = constrained_delaunay(d.boundary_uv, static_cast<int64_t>(d.boundary_uv.size() / 2));
     }
     if (!options.progress) return;
     std::lock_guard<std::mutex> lock(progress_mutex);

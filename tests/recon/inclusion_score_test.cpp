@@ -20,6 +20,7 @@
 #include "geograd/core/error.h"
 #include "geograd/core/random.h"
 #include "geograd/ops/ops.h"
+#include "geograd/recon/chart_remesh.h"
 #include "geograd/recon/regular_triangulation.h"
 
 namespace {
@@ -259,12 +260,15 @@ TEST(InclusionScore, FewNeighboursLoseTrianglesManyDoNot) {
   recon::InclusionOptions few;
   few.neighbours = 4, few.candidates = 6;
   EXPECT_LT(agree(c, DType::F64, 1000, few).recall, 0.9);
-  recon::InclusionOptions lean;  // a remesher's budget: 24 neighbours, 160 candidates
-  lean.neighbours = 24, lean.candidates = 160;
-  const Agreement a = agree(c, DType::F64, 1000, lean);
-  EXPECT_EQ(a.local_precision, 1.0);
-  EXPECT_EQ(a.local_recall, 1.0);
-  EXPECT_GE(a.recall, 0.95);
+  // The remesher's budget (recon::chart_inclusion_options) on the blue-noise-like
+  // point sets it sees: exact within reach.
+  const recon::InclusionOptions lean = recon::chart_inclusion_options();
+  for (const Config& g : {jittered_grid(7, 16), jittered_grid(8, 12)}) {
+    const Agreement a = agree(g, DType::F64, 1000, lean);
+    EXPECT_EQ(a.local_precision, 1.0);
+    EXPECT_EQ(a.local_recall, 1.0);
+    EXPECT_GE(a.recall, 0.9);  // the rest: slivers along the hull
+  }
 }
 
 TEST(InclusionScore, CandidatesAreDistinctPairsOfOtherPoints) {

@@ -6,7 +6,9 @@
 // (recon/inclusion_score.h), lifted to 3-D through the chart's parameterisation,
 // has equilateral triangles of the target size away from the frozen boundary. The
 // result is extracted from the scores and checked; where the soft triangles do not
-// tile the chart, CGAL's exact regular triangulation of the learned weights is used.
+// tile the chart, CGAL's exact regular triangulation of the learned weights is used,
+// and where that does not either (its triangles cross the sides of a narrow or
+// non-convex chart), the constrained Delaunay triangulation of the same points.
 //
 // Units: the work is done with lengths divided by the target edge length, so the
 // method's constants become: sharpness 10 per edge length (the authors' 1000 at
@@ -15,6 +17,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "geograd/recon/inclusion_score.h"
 
 namespace geograd::recon {
 
@@ -42,14 +46,21 @@ struct ChartRemeshResult {
   std::vector<double> xyz;      // n x 3
   std::vector<double> uv;       // n x 2
   std::vector<int32_t> faces;   // counter-clockwise in UV
-  bool exact_fallback = false;  // the soft triangles did not tile the chart
+  bool exact_fallback = false;        // the soft triangles did not tile the chart
+  bool constrained_fallback = false;  // nor did the exact regular triangulation
   double initial_loss = 0, final_loss = 0;
 };
 
+// The soft triangulation's settings during a remesh: 16 neighbours and 48 candidate
+// triangles per point (the method's 80 and 2800 are sized for any point set; the
+// remesher's points are blue noise, whose regular triangles lie among far fewer,
+// which tests/recon/inclusion_score_test.cpp checks against CGAL), sharpness 10 per
+// target edge length.
+InclusionOptions chart_inclusion_options();
+
 // Throws geograd::Error (message names the problem) for a domain that cannot be
 // remeshed: fewer than 3 boundary samples, a boundary that is not a simple
-// counter-clockwise polygon, a chart smaller than one target triangle, or no
-// triangulation that tiles it.
+// counter-clockwise polygon, or no triangulation that tiles it.
 ChartRemeshResult remesh_chart(const ChartDomain& domain, const ChartRemeshOptions& options);
 
 // Faces (counter-clockwise) tile the polygon made by the first b points (in order)
