@@ -122,7 +122,7 @@ TEST_F(CliRecon, ReconstructRefusesBadCommandLinesAndWritesNothing) {
       {"reconstruct " + in + " --out " + out + " --target-edge 0", 2},
       {"reconstruct " + in + " --out " + in, 2},
       {"reconstruct " + in + " --out " + quoted(dir.file("out.stl")), 2},
-      {"reconstruct " + in + " --out " + out + " --method dsr", 2},
+      {"reconstruct " + in + " --out " + out + " --method nope", 2},
       {"reconstruct " + in, 2},
   };
   const std::string before = read_bytes(input);

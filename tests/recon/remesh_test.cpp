@@ -1,5 +1,5 @@
-// recon::remesh (Isotropic) on real meshes and on inputs that need repair: the
-// result is manifold, closed where the input was, near the vertex budget, close
+// recon::remesh (Isotropic and Dsr) on real meshes and on inputs that need repair:
+// the result is manifold, closed where the input was, near the vertex budget, close
 // to the input, and better shaped than it.
 #include "geograd/recon/remesh.h"
 
@@ -23,18 +23,20 @@ const std::string kLibigl = std::string(GEOGRAD_SHARED_DATA) + "/libigl-tutorial
 
 io::TriangleSoup result_mesh(const RemeshResult& r) { return soup(r.vertices, r.faces, "remeshed"); }
 
-RemeshOptions budget(int64_t n) {
+RemeshOptions budget(int64_t n, recon::RemeshMethod method = recon::RemeshMethod::Isotropic) {
   RemeshOptions o;
   o.target_vertices = n;
+  o.method = method;
   return o;
 }
 
 // The checks every real mesh must pass at a budget of n vertices.
-void expect_good_remesh(const std::string& file, int64_t n) {
+void expect_good_remesh(const std::string& file, const RemeshOptions& options, double hausdorff = 0.01) {
   SCOPED_TRACE(file);
   if (!std::filesystem::exists(kLibigl + file)) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;
   const io::TriangleSoup input = io::read_mesh(kLibigl + file);
-  const RemeshResult r = recon::remesh(input, budget(n));
+  const RemeshResult r = recon::remesh(input, options);
+  const int64_t n = options.target_vertices;
   const io::TriangleSoup out = result_mesh(r);
   recon::CompareOptions co;
   co.samples = 20000;
@@ -42,20 +44,31 @@ void expect_good_remesh(const std::string& file, int64_t n) {
   EXPECT_TRUE(c.b.manifold());
   EXPECT_EQ(c.b.closed(), c.a.closed());
   EXPECT_EQ(c.b.components, c.a.components);
+  EXPECT_EQ(c.b.genus, c.a.genus);
   EXPECT_EQ(c.b.degenerate_faces, 0);
+  EXPECT_EQ(c.b.self_intersections, 0);
   EXPECT_NEAR(static_cast<double>(r.num_vertices()), static_cast<double>(n), 0.1 * n) << r.passes << " passes";
-  EXPECT_LT(c.hausdorff, 0.01 * recon::bbox_diagonal(input));
+  EXPECT_LT(c.hausdorff, hausdorff * recon::bbox_diagonal(input));
   EXPECT_GT(c.b.angles_30_90, c.a.angles_30_90);
   EXPECT_GT(c.normal_consistency, 0.95);
   ASSERT_EQ(r.stages.size(), 4u);
-  EXPECT_EQ(r.stages[2].name, "remesh");
+  EXPECT_EQ(r.stages[2].name, options.method == recon::RemeshMethod::Dsr ? "optimisation" : "remesh");
 }
 
 // fandisk (7229 vertices of CAD tessellation, already 99.2% of its angles in [30, 90]) at a
 // finer budget; at 3000 its sharp features cost it that share (docs/results.md).
-TEST(Remesh, FandiskKeepsItsShapeAtTheVertexBudget) { expect_good_remesh("fandisk.off", 10000); }
+TEST(Remesh, FandiskKeepsItsShapeAtTheVertexBudget) { expect_good_remesh("fandisk.off", budget(10000)); }
 
-TEST(Remesh, BunnyKeepsItsShapeAtTheVertexBudget) { expect_good_remesh("bunny.off", 5000); }
+TEST(Remesh, BunnyKeepsItsShapeAtTheVertexBudget) { expect_good_remesh("bunny.off", budget(5000)); }
+
+// The differentiable remesher, shortened to 100 steps per chart: the same checks
+// (the sampled Hausdorff bound a little looser: its boundaries are resampled
+// polylines of the input's chart cuts, not projected).
+TEST(Remesh, DsrKeepsTheBunnysShapeAtTheVertexBudget) {
+  RemeshOptions o = budget(2000, recon::RemeshMethod::Dsr);
+  o.steps = 100;
+  expect_good_remesh("bunny.off", o, 0.015);
+}
 
 TEST(Remesh, TargetEdgeSetsTheEdgeLength) {
   const io::TriangleSoup sphere = icosphere(3);  // edges about 0.16
@@ -109,7 +122,7 @@ TEST(Remesh, BadOptionsAndMeshesWithoutAreaAreErrors) {
   EXPECT_THROW(recon::remesh(m, both), Error);
   EXPECT_THROW(recon::remesh(m, budget(-1)), Error);
   RemeshOptions steps;
-  steps.steps = 0;
+  steps.steps = -1;
   EXPECT_THROW(recon::remesh(m, steps), Error);
   RemeshOptions adaptive;
   adaptive.adaptive = true;
@@ -121,6 +134,7 @@ TEST(Remesh, MethodNamesAreOneList) {
   ASSERT_FALSE(recon::remesh_methods().empty());
   EXPECT_EQ(recon::remesh_methods().front().first, "isotropic");
   EXPECT_EQ(recon::remesh_method_name(recon::RemeshMethod::Isotropic), "isotropic");
+  EXPECT_EQ(recon::remesh_method_name(recon::RemeshMethod::Dsr), "dsr");
 }
 
 }  // namespace
