@@ -33,6 +33,31 @@ struct DirectedEdge {
 
 uint64_t key(int32_t a, int32_t b) { return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b); }
 
+// Whether the closed polygon (n x 2) has no two sides that meet other than
+// neighbours at their shared corner.
+bool is_simple_polygon(const std::vector<double>& p) {
+  const size_t n = p.size() / 2;
+  auto orient = [&](size_t a, size_t b, size_t c) {
+    const double v = (p[2 * b] - p[2 * a]) * (p[2 * c + 1] - p[2 * a + 1]) - (p[2 * b + 1] - p[2 * a + 1]) * (p[2 * c] - p[2 * a]);
+    return (v > 0) - (v < 0);
+  };
+  auto on_segment = [&](size_t a, size_t b, size_t c) {  // c on segment ab, given collinear
+    return std::min(p[2 * a], p[2 * b]) <= p[2 * c] && p[2 * c] <= std::max(p[2 * a], p[2 * b]) &&
+           std::min(p[2 * a + 1], p[2 * b + 1]) <= p[2 * c + 1] && p[2 * c + 1] <= std::max(p[2 * a + 1], p[2 * b + 1]);
+  };
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      const size_t a = i, b = (i + 1) % n, c = j, d = (j + 1) % n;
+      if (b == c || d == a) continue;  // neighbouring sides
+      const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+      if (o1 != o2 && o3 != o4) return false;
+      if ((o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
+          (o4 == 0 && on_segment(c, d, b)))
+        return false;
+    }
+  return n >= 3;
+}
+
 double distance(const std::vector<double>& v, int32_t a, int32_t b) {
   return std::sqrt((v[3 * a] - v[3 * b]) * (v[3 * a] - v[3 * b]) + (v[3 * a + 1] - v[3 * b + 1]) * (v[3 * a + 1] - v[3 * b + 1]) +
                    (v[3 * a + 2] - v[3 * b + 2]) * (v[3 * a + 2] - v[3 * b + 2]));
@@ -172,58 +197,79 @@ ChartBoundaries sample_chart_boundaries(const io::TriangleSoup& mesh, const Char
     }
   }
 
-  ChartBoundaries out;
-  out.vertex_sample.assign(static_cast<size_t>(V), -1);
-  auto add_sample = [&](int32_t v0, int32_t v1, double t) {
-    for (int k = 0; k < 3; ++k) out.samples.push_back((1 - t) * mesh.vertices[3 * v0 + k] + t * mesh.vertices[3 * v1 + k]);
-    return static_cast<int32_t>(out.samples.size() / 3 - 1);
-  };
-  for (int32_t v = 0; v < V; ++v)
-    if (corner[v]) out.vertex_sample[v] = add_sample(v, v, 0);
-  for (size_t c = 0; c < curves.size(); ++c) {
-    Curve& curve = curves[c];
-    const auto& vs = curve.vertices;
-    const auto& len = length[c];
-    int32_t e = 0;
-    for (int64_t q = 1; q < pieces[c]; ++q) {
-      if (kept[c]) {
-        out.vertex_sample[vs[q]] = add_sample(vs[q], vs[q], 0);
-        curve.inner.push_back({out.vertex_sample[vs[q]], static_cast<int32_t>(q), 0.0});
-        continue;
+  // Samples and per-chart lists for the current pieces (every curve from scratch).
+  auto build = [&] {
+    ChartBoundaries out;
+    for (Curve& curve : curves) curve.inner.clear();
+    out.vertex_sample.assign(static_cast<size_t>(V), -1);
+    auto add_sample = [&](int32_t v0, int32_t v1, double t) {
+      for (int k = 0; k < 3; ++k) out.samples.push_back((1 - t) * mesh.vertices[3 * v0 + k] + t * mesh.vertices[3 * v1 + k]);
+      return static_cast<int32_t>(out.samples.size() / 3 - 1);
+    };
+    for (int32_t v = 0; v < V; ++v)
+      if (corner[v]) out.vertex_sample[v] = add_sample(v, v, 0);
+    for (size_t c = 0; c < curves.size(); ++c) {
+      Curve& curve = curves[c];
+      const auto& vs = curve.vertices;
+      const auto& len = length[c];
+      int32_t e = 0;
+      for (int64_t q = 1; q < pieces[c]; ++q) {
+        if (kept[c]) {
+          out.vertex_sample[vs[q]] = add_sample(vs[q], vs[q], 0);
+          curve.inner.push_back({out.vertex_sample[vs[q]], static_cast<int32_t>(q), 0.0});
+          continue;
+        }
+        const double s = len.back() * q / pieces[c];
+        while (e + 2 < static_cast<int32_t>(vs.size()) && len[e + 1] <= s) ++e;
+        const double span = len[e + 1] - len[e];
+        const double t = span > 0 ? std::clamp((s - len[e]) / span, 0.0, 1.0) : 0.0;
+        curve.inner.push_back({add_sample(vs[e], vs[e + 1], t), e, t});
       }
-      const double s = len.back() * q / pieces[c];
-      while (e + 2 < static_cast<int32_t>(vs.size()) && len[e + 1] <= s) ++e;
-      const double span = len[e + 1] - len[e];
-      const double t = span > 0 ? std::clamp((s - len[e]) / span, 0.0, 1.0) : 0.0;
-      curve.inner.push_back({add_sample(vs[e], vs[e + 1], t), e, t});
     }
-  }
 
-  // Each chart's samples and UVs, leg by leg.
-  for (size_t c = 0; c < charts.charts.size(); ++c) {
-    const Chart& chart = charts.charts[c];
-    auto local = [&](int32_t v) {
-      return static_cast<size_t>(std::lower_bound(chart.vertices.begin(), chart.vertices.end(), v) - chart.vertices.begin());
-    };
-    std::vector<int32_t> ids;
-    std::vector<double> uv;
-    auto add = [&](int32_t id, int32_t v0, int32_t v1, double t) {
-      const size_t a = local(v0), z = local(v1);
-      ids.push_back(id);
-      uv.push_back((1 - t) * chart.uv[2 * a] + t * chart.uv[2 * z]);
-      uv.push_back((1 - t) * chart.uv[2 * a + 1] + t * chart.uv[2 * z + 1]);
-    };
-    for (const Leg& leg : legs[c]) {
-      const Curve& curve = curves[leg.curve];
-      const int32_t first = leg.forward ? curve.vertices.front() : curve.vertices.back();
-      add(out.vertex_sample[first], first, first, 0);
-      for (size_t q = 0; q < curve.inner.size(); ++q) {
-        const Sample& s = curve.inner[leg.forward ? q : curve.inner.size() - 1 - q];
-        add(s.id, curve.vertices[s.edge], curve.vertices[s.edge + 1], s.t);
+    // Each chart's samples and UVs, leg by leg.
+    for (size_t c = 0; c < charts.charts.size(); ++c) {
+      const Chart& chart = charts.charts[c];
+      auto local = [&](int32_t v) {
+        return static_cast<size_t>(std::lower_bound(chart.vertices.begin(), chart.vertices.end(), v) - chart.vertices.begin());
+      };
+      std::vector<int32_t> ids;
+      std::vector<double> uv;
+      auto add = [&](int32_t id, int32_t v0, int32_t v1, double t) {
+        const size_t a = local(v0), z = local(v1);
+        ids.push_back(id);
+        uv.push_back((1 - t) * chart.uv[2 * a] + t * chart.uv[2 * z]);
+        uv.push_back((1 - t) * chart.uv[2 * a + 1] + t * chart.uv[2 * z + 1]);
+      };
+      for (const Leg& leg : legs[c]) {
+        const Curve& curve = curves[leg.curve];
+        const int32_t first = leg.forward ? curve.vertices.front() : curve.vertices.back();
+        add(out.vertex_sample[first], first, first, 0);
+        for (size_t q = 0; q < curve.inner.size(); ++q) {
+          const Sample& s = curve.inner[leg.forward ? q : curve.inner.size() - 1 - q];
+          add(s.id, curve.vertices[s.edge], curve.vertices[s.edge + 1], s.t);
+        }
       }
+      out.chart_samples.push_back(std::move(ids));
+      out.chart_uv.push_back(std::move(uv));
     }
-    out.chart_samples.push_back(std::move(ids));
-    out.chart_uv.push_back(std::move(uv));
+    return out;
+  };
+
+  // A coarse resampling of a wiggly curve can cut across its chart (a polygon that
+  // crosses itself, which no triangulation tiles): such a chart's curves keep their
+  // own vertices (its boundary as the charts made it, a simple polygon), and the
+  // charts beside them are checked again.
+  ChartBoundaries out = build();
+  for (int round = 0; round < 8; ++round) {
+    bool changed = false;
+    for (size_t c = 0; c < charts.charts.size(); ++c) {
+      if (is_simple_polygon(out.chart_uv[c])) continue;
+      for (const Leg& l : legs[c])
+        if (!kept[l.curve]) kept[l.curve] = 1, pieces[l.curve] = static_cast<int64_t>(curves[l.curve].vertices.size()) - 1, changed = true;
+    }
+    if (!changed) break;
+    out = build();
   }
   return out;
 }

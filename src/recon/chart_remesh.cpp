@@ -229,6 +229,9 @@ InclusionOptions chart_inclusion_options() {
 }
 
 std::string check_tiling(const std::vector<double>& uv, int64_t b, const std::vector<int32_t>& faces) {
+  const int64_t n = static_cast<int64_t>(uv.size() / 2);
+  for (int32_t v : faces)
+    if (v < 0 || v >= n) return "a face names point " + std::to_string(v) + " of " + std::to_string(n);
   std::map<std::pair<int32_t, int32_t>, int> directed;
   double area = 0;
   for (size_t t = 0; t + 2 < faces.size(); t += 3) {

@@ -13,7 +13,8 @@ namespace geograd::recon {
 // points: n x 2; the first b (>= 3) form a simple counter-clockwise polygon, the rest
 // lie inside it. Returns the triangles inside the polygon (T x 3 indices into points,
 // counter-clockwise). Points outside the polygon or on one already inserted are in
-// no triangle. Errors: sizes, a non-finite coordinate, b < 3.
+// no triangle. Errors: sizes, a non-finite coordinate, b < 3, a polygon whose sides
+// cross.
 std::vector<int32_t> constrained_delaunay(const std::vector<double>& points, int64_t b);
 
 }  // namespace geograd::recon

@@ -66,7 +66,10 @@ std::vector<int32_t> constrained_delaunay(const std::vector<double>& points, int
     handle[i] = t.insert(Kernel::Point_2(points[2 * i], points[2 * i + 1]));
     if (t.number_of_vertices() > before) handle[i]->info() = static_cast<int32_t>(i);  // else: the first point there
   }
+  const size_t vertices = t.number_of_vertices();
   for (int64_t i = 0; i < b; ++i) t.insert_constraint(handle[i], handle[(i + 1) % b]);
+  // Crossing sides would meet at a new vertex, which no input point stands for.
+  GEOGRAD_CHECK(t.number_of_vertices() == vertices, "constrained_delaunay: the polygon crosses itself");
   mark_depths(t);
   std::vector<int32_t> out;
   for (auto f = t.finite_faces_begin(); f != t.finite_faces_end(); ++f)
