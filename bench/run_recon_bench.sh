@@ -16,4 +16,4 @@ lscpu | grep 'Model name'
 for n in 1000 10000; do
   "$build/bench/inclusion_score_bench" --benchmark_filter="N:$n/" --benchmark_format=console 2>&1 | grep BM_
 done
-"$python" "$root/bench/peer/bench_inclusion_score.py" --n 1000 --threads "$threads" --reps 3
+"$python" "$root/bench/peer/bench_inclusion_score.py" --n 1000 --threads "$threads" --reps "${REPS:-3}"
