@@ -118,6 +118,16 @@ int64_t resume_epoch(const std::map<std::string, std::string>& extra, const std:
   return e;
 }
 
+void resume(const std::string& path, const std::map<std::string, std::string>& extra,
+            const std::map<std::string, Tensor>& weights, const std::map<std::string, Tensor>& optimizer_state,
+            nn::Module& net, optim::Optimizer& optimizer, optim::LrScheduler& scheduler, TrainerOptions& options) {
+  GEOGRAD_CHECK(!optimizer_state.empty(), path,
+                " holds no optimiser state: resume from the MODEL.last.safetensors a run writes");
+  net.load_state(weights);
+  optimizer.load_state(optimizer_state);
+  scheduler.set_epoch(resume_epoch(extra, path, options));
+}
+
 TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& scheduler, const TrainerOptions& opt) {
   GEOGRAD_CHECK(opt.epochs >= 1 && opt.batch_size >= 1, "training needs epochs >= 1 and batch size >= 1 (got ",
                 opt.epochs, " and ", opt.batch_size, ")");

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "geograd/nn/module.h"
 #include "geograd/optim/optimizer.h"
 #include "geograd/optim/scheduler.h"
 
@@ -91,6 +92,15 @@ std::string curves_path(const std::string& out_path);
 // run needs it: the epoch it ends (returned) and its history (into options).
 int64_t resume_epoch(const std::map<std::string, std::string>& extra, const std::string& path,
                      TrainerOptions& options);
+
+// Continues the run saved in the training checkpoint `path` (MODEL.last.safetensors),
+// which the family has read and checked against this run's configuration: its
+// `weights` go into `net`, its `optimizer_state` (which must be there: a best
+// checkpoint has none) into `optimizer`, the epoch it ends into `scheduler` and its
+// history (both from `extra`, its metadata) into `options`.
+void resume(const std::string& path, const std::map<std::string, std::string>& extra,
+            const std::map<std::string, Tensor>& weights, const std::map<std::string, Tensor>& optimizer_state,
+            nn::Module& net, optim::Optimizer& optimizer, optim::LrScheduler& scheduler, TrainerOptions& options);
 
 TrainSummary fit(Task& task, optim::Optimizer& optimizer, optim::LrScheduler& scheduler, const TrainerOptions& options);
 

@@ -178,11 +178,8 @@ train::TrainSummary train_meshcnn(const models::TrainRequest& req) {
     MeshModel resumed = load_model(req.resume_path, &optimizer_state);
     GEOGRAD_CHECK(to_json(resumed.net->config()) == to_json(net), req.resume_path,
                   " was trained with another configuration than this run");
-    GEOGRAD_CHECK(!optimizer_state.empty(), req.resume_path,
-                  " holds no optimiser state: resume from the MODEL.last.safetensors a run writes");
-    model.net->load_state(resumed.net->state());
-    optimizer.load_state(optimizer_state);
-    scheduler.set_epoch(train::resume_epoch(resumed.info.extra, req.resume_path, opt));
+    train::resume(req.resume_path, resumed.info.extra, resumed.net->state(), optimizer_state, *model.net, optimizer,
+                  scheduler, opt);
   }
 
   MeshCnnTask task(model, train_split, test_split, recipe, req.seed, fresh_augment);

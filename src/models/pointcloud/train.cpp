@@ -206,11 +206,8 @@ train::TrainSummary train_points(const models::TrainRequest& req, const NetworkB
     PointModel resumed = load_point_model(req.resume_path, &optimizer_state, build);
     GEOGRAD_CHECK(to_json(resumed.config) == to_json(model.config) && resumed.class_names == model.class_names,
                   req.resume_path, " was trained with another configuration or classes than this run");
-    GEOGRAD_CHECK(!optimizer_state.empty(), req.resume_path,
-                  " holds no optimiser state: resume from the MODEL.last.safetensors a run writes");
-    model.net->load_state(resumed.net->state());
-    optimizer->load_state(optimizer_state);
-    scheduler.set_epoch(train::resume_epoch(resumed.info.extra, req.resume_path, opt));
+    train::resume(req.resume_path, resumed.info.extra, resumed.net->state(), optimizer_state, *model.net, *optimizer,
+                  scheduler, opt);
   }
 
   PointTask task(model, train_set, test_set, preset.recipe, req.seed);
