@@ -10,6 +10,9 @@
 #include <cstring>
 #include <ext/stdio_filebuf.h>
 #include <filesystem>
+#include <map>
+#include <mutex>
+#include <utility>
 
 #include "geograd/core/error.h"
 
@@ -41,17 +44,77 @@ std::string directory_of(const fs::path& p) {
 }
 
 // NAME.tmp.PID files of processes that no longer run: what a process killed in
-// the instant between naming its temporary and renaming it left behind.
-void remove_stale_temporaries(const fs::path& target) {
-  const std::string prefix = target.filename().string() + ".tmp.";
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(directory_of(target), ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string pid = name.substr(prefix.size());
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    if (::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove(entry.path(), ec);
+// the instant between naming its temporary and renaming it left behind. Each
+// write of NAME removes NAME's; finding them takes a scan of the directory, which
+// a process makes once per directory (the first time it writes there), not once
+// per write: writing thousands of outputs into one folder stays linear.
+bool process_is_gone(pid_t pid) { return ::kill(pid, 0) != 0 && errno == ESRCH; }
+
+class StaleTemporaries {
+ public:
+  void remove_for(const fs::path& target) {
+    Directory& dir = directory(target);
+    std::call_once(dir.scanned, [&] { scan(directory_of(target), dir); });
+    std::vector<Stale> stale;
+    {
+      std::lock_guard<std::mutex> lock(dir.mutex);
+      const auto it = dir.by_target.find(target.filename().string());
+      if (it == dir.by_target.end()) return;
+      stale = std::move(it->second);
+      dir.by_target.erase(it);
+    }
+    std::error_code ec;
+    // Checked again: the PID may have been given to a new process since the scan.
+    for (const Stale& s : stale)
+      if (process_is_gone(s.pid)) fs::remove(s.path, ec);
   }
+
+ private:
+  struct Stale {
+    fs::path path;
+    pid_t pid;
+  };
+  struct Directory {
+    std::once_flag scanned;
+    std::mutex mutex;
+    std::map<std::string, std::vector<Stale>> by_target;  // file name -> its stale temporaries
+  };
+
+  // One entry per (process, directory): a forked child scans for itself.
+  Directory& directory(const fs::path& target) {
+    std::error_code ec;
+    fs::path dir = fs::absolute(directory_of(target), ec);
+    if (ec) dir = directory_of(target);
+    const std::pair<pid_t, std::string> key{::getpid(), dir.lexically_normal().string()};
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_ptr<Directory>& d = directories_[key];
+    if (!d) d = std::make_unique<Directory>();
+    return *d;  // entries are never erased, so the reference stays valid
+  }
+
+  static void scan(const std::string& dir, Directory& into) {
+    std::error_code ec;
+    std::map<std::string, std::vector<Stale>> found;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      const size_t at = name.rfind(".tmp.");
+      if (at == std::string::npos || at == 0) continue;
+      const std::string pid = name.substr(at + 5);
+      if (pid.empty() || pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      const auto p = static_cast<pid_t>(std::stol(pid));
+      if (process_is_gone(p)) found[name.substr(0, at)].push_back({it->path(), p});
+    }
+    std::lock_guard<std::mutex> lock(into.mutex);
+    into.by_target = std::move(found);
+  }
+
+  std::mutex mutex_;
+  std::map<std::pair<pid_t, std::string>, std::unique_ptr<Directory>> directories_;
+};
+
+void remove_stale_temporaries(const fs::path& target) {
+  static StaleTemporaries* const stale = new StaleTemporaries;  // never destroyed: writes may run at exit
+  stale->remove_for(target);
 }
 
 // A new file in `dir` that has no name yet (fd), or, where the file system

@@ -2,6 +2,8 @@
 // replaced whole, links followed, devices and FIFOs written through (never
 // replaced), several files staged together, and nothing left behind.
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -107,4 +109,81 @@ TEST(AtomicFile, CheckWritableNamesTheMissingDirectory) {
   io::check_writable(dir.file("new.safetensors"));
   EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{}) << "the probe was left behind";
   expect_io_error([&] { io::check_writable(dir.file("no/such/m.safetensors")); }, {"no/such", "does not exist"});
+}
+
+namespace {
+// A process that has run and ended (its PID is free, barring reuse in the
+// instant since), and one that runs until the returned pipe's write end closes.
+pid_t dead_pid() {
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(0);
+  ::waitpid(pid, nullptr, 0);
+  return pid;
+}
+
+struct LiveProcess {
+  pid_t pid = -1;
+  int fd = -1;
+  LiveProcess() {
+    int p[2];
+    if (::pipe(p) != 0) return;
+    pid = ::fork();
+    if (pid == 0) {
+      ::close(p[1]);
+      char c;
+      while (::read(p[0], &c, 1) > 0) {
+      }
+      ::_exit(0);
+    }
+    ::close(p[0]);
+    fd = p[1];
+  }
+  ~LiveProcess() {
+    if (fd >= 0) ::close(fd);
+    if (pid > 0) ::waitpid(pid, nullptr, 0);
+  }
+};
+}  // namespace
+
+TEST(AtomicFile, RemovesTheStaleTemporariesOfDeadProcessesOnly) {
+  ScratchDir dir;
+  LiveProcess live;
+  ASSERT_GT(live.pid, 0);
+  const std::string dead = std::to_string(dead_pid());
+  const std::string alive = std::to_string(live.pid);
+  write_bytes(dir.file("a.txt.tmp." + dead), "stale");
+  write_bytes(dir.file("a.txt.tmp." + alive), "another process is writing it");
+  write_bytes(dir.file("b.txt.tmp." + dead), "stale");
+  write_bytes(dir.file("c.txt.tmp." + dead), "not ours to touch until c.txt is written");
+  write_bytes(dir.file("a.txt.tmp.123456789012345678901234"), "not a PID");
+  io::write_file_atomically(dir.file("a.txt"), "a");
+  EXPECT_EQ(names_in(dir.path()),
+            (std::vector<std::string>{"a.txt", "a.txt.tmp.123456789012345678901234", "a.txt.tmp." + alive,
+                                      "b.txt.tmp." + dead, "c.txt.tmp." + dead}));
+  // The directory was scanned at the first write; later writes of other names in it
+  // still find theirs, from threads at once as from one.
+  std::vector<std::thread> writers;
+  for (const char* name : {"b.txt", "d.txt", "e.txt"})
+    writers.emplace_back([&, name] { io::write_file_atomically(dir.file(name), name); });
+  for (std::thread& t : writers) t.join();
+  EXPECT_EQ(names_in(dir.path()),
+            (std::vector<std::string>{"a.txt", "a.txt.tmp.123456789012345678901234", "a.txt.tmp." + alive, "b.txt",
+                                      "c.txt.tmp." + dead, "d.txt", "e.txt"}));
+  EXPECT_EQ(read_bytes(dir.file("a.txt.tmp." + alive)), "another process is writing it");
+}
+
+TEST(AtomicFile, ManyWritersIntoOneFolderEachRemoveTheirStaleTemporary) {
+  ScratchDir dir;
+  const std::string dead = std::to_string(dead_pid());
+  constexpr int kFiles = 64;
+  for (int i = 0; i < kFiles; ++i) write_bytes(dir.file("f" + std::to_string(i) + ".tmp." + dead), "stale");
+  std::vector<std::thread> writers;
+  for (int t = 0; t < 4; ++t)
+    writers.emplace_back([&, t] {
+      for (int i = t; i < kFiles; i += 4) io::write_file_atomically(dir.file("f" + std::to_string(i)), "x");
+    });
+  for (std::thread& t : writers) t.join();
+  const std::vector<std::string> names = names_in(dir.path());
+  EXPECT_EQ(names.size(), static_cast<size_t>(kFiles));
+  for (const std::string& n : names) EXPECT_EQ(n.find(".tmp."), std::string::npos) << n;
 }

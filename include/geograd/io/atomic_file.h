@@ -6,7 +6,9 @@
 //     NAME.tmp.PID where the file system has none), flushed and synced, and are
 //     then renamed over the path, so a killed process leaves no temporary behind
 //     (but for one killed between naming and renaming it, whose NAME.tmp.PID
-//     the next write of NAME removes);
+//     a later process's write of NAME removes: each process looks for such files
+//     once per directory, the first time it writes there, and removes NAME's
+//     when it writes NAME, if no process of that PID runs);
 //   - a symbolic link is followed: the file it names is replaced, the link stays;
 //   - a device, FIFO or socket (/dev/null, /dev/stdout) is written through,
 //     never replaced, and its write errors are reported (/dev/full);
