@@ -64,6 +64,24 @@ TEST_F(CliPoints, TrainThenClassifyAndEvalAClassifier) {
   const Outcome quads = geograd("classify --model '" + model + "' '" + kQuads + "'");
   ASSERT_EQ(quads.exit_code, 0) << quads.err;
   EXPECT_TRUE(contains(quads.err, "geograd: warning: " + kQuads + ": 6 faces with more than 3 corners")) << quads.err;
+  // A cloud whose points are mostly in one spot, a few far away: the model sees a
+  // dot. Classified, with a warning on stderr and in the JSON.
+  std::string dot;
+  for (int i = 0; i < 30; ++i) dot += "0.00" + std::to_string(i % 10) + " 0.00" + std::to_string(i / 10) + " 0\n";
+  dot += "3 0 0\n0 3 0\n";
+  write_bytes(dir.file("dot.xyz"), dot);
+  const Outcome d = geograd("classify --model '" + model + "' '" + dir.file("dot.xyz") + "'");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_TRUE(contains(d.err, "geograd: warning: " + dir.file("dot.xyz") + ": half of its points lie within")) << d.err;
+  const Outcome dj = geograd("-q classify --model '" + model + "' '" + dir.file("dot.xyz") + "' '" + toy() +
+                             "/disc/test/disc_0.xyz' --json");
+  ASSERT_EQ(dj.exit_code, 0) << dj.err;
+  EXPECT_EQ(dj.err, "");
+  const nlohmann::json dots = nlohmann::json::parse(dj.out);
+  ASSERT_EQ(dots.size(), 2u);
+  ASSERT_EQ(dots[0]["warnings"].size(), 1u) << dj.out;
+  EXPECT_TRUE(contains(dots[0]["warnings"][0].get<std::string>(), "shrink to a dot")) << dj.out;
+  EXPECT_EQ(dots[1]["warnings"].size(), 0u) << dj.out;
 
   const Outcome e = geograd("eval --model '" + model + "' --data '" + toy() + "' --json");
   ASSERT_EQ(e.exit_code, 0) << e.err;
@@ -158,6 +176,19 @@ TEST_F(CliPoints, TrainThenSegmentAndEvalASegmenter) {
   const std::string cloud_header = read_bytes(dir.file("cloud.ply")).substr(0, 300);
   EXPECT_TRUE(contains(cloud_header, "element vertex 200\n") && contains(cloud_header, "property int label\n"))
       << cloud_header;
+
+  // Coordinates no unit gives (float bytes of another type, say): segmented, with a warning in the JSON.
+  std::string huge;
+  for (int i = 0; i < 64; ++i)
+    huge += std::to_string(i % 4) + "e20 " + std::to_string(i / 4 % 4) + "e20 " + std::to_string(i / 16) + "e20\n";
+  write_bytes(dir.file("huge.xyz"), huge);
+  const Outcome sh = geograd("-q segment --model '" + model + "' '" + dir.file("huge.xyz") + "' --out '" +
+                             dir.file("huge.ply") + "' --json");
+  ASSERT_EQ(sh.exit_code, 0) << sh.err;
+  const nlohmann::json hj = nlohmann::json::parse(sh.out);
+  ASSERT_EQ(hj["warnings"].size(), 1u) << sh.out;
+  EXPECT_TRUE(contains(hj["warnings"][0].get<std::string>(), dir.file("huge.xyz") + ": coordinates up to 3e+20"))
+      << sh.out;
 
   const Outcome e = geograd("eval --model '" + model + "' --data '" + kHuman + "' --json");
   ASSERT_EQ(e.exit_code, 0) << e.err;

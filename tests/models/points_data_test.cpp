@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -306,4 +307,68 @@ TEST(PointBatch, AugmentationIsPerExampleAndShuffleKeepsLabelsWithTheirPoints) {
   for (int r = 0; r < 80; ++r) EXPECT_EQ(a.targets.data<int32_t>()[r], pa[3 * r + 1] > 0 ? 1 : 0) << r;
   const Batch clean = make_batch({&ex}, c);
   EXPECT_TRUE(std::equal(ex.xyz.begin(), ex.xyz.end(), clean.input.xyz.data<float>()));
+}
+
+namespace {
+// n points on a helix about `centre`, `size` across, as "x y z" lines with all
+// the digits float32 keeps.
+std::string helix(int n, double centre, double size) {
+  std::string text;
+  char line[128];
+  for (int i = 0; i < n; ++i) {
+    const double t = 6.283185307179586 * i / n;
+    std::snprintf(line, sizeof line, "%.9g %.9g %.9g\n", centre + size / 2 * std::cos(3 * t),
+                  centre + size / 2 * std::sin(3 * t), centre + size / 2 * (t / 3.14159 - 1));
+    text += line;
+  }
+  return text;
+}
+
+bool any_contains(const std::vector<std::string>& warnings, const std::string& part) {
+  for (const std::string& w : warnings)
+    if (w.find(part) != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+// What unit-sphere normalisation cannot make into a cloud like the ones a model
+// trains on is loaded (the model still answers) with a warning naming the file.
+TEST(PointData, CloudsNormalisationCannotRescueAreLoadedWithAWarning) {
+  ScratchDir dir;
+  write_text(dir.file("usual.xyz"), helix(64, 0.3, 2));
+  write_text(dir.file("far.xyz"), helix(64, 1e5, 1));        // float32 steps of 0.0078 at 1e5: a grid of 0.016
+  write_text(dir.file("near.xyz"), helix(64, 1e3, 1));       // steps of 6e-5: a grid of 1.2e-4, fine
+  write_text(dir.file("huge.xyz"), helix(64, 0, 1e12));
+  write_text(dir.file("tiny.xyz"), helix(64, 0, 1e-12));
+  std::string outliers = helix(62, 0, 1e-3);
+  outliers += "5 0 0\n0 5 0\n";
+  write_text(dir.file("outliers.xyz"), outliers);
+  const auto warnings = [&](const std::string& name) { return load_cloud(dir.file(name), options(64)).warnings; };
+  EXPECT_EQ(warnings("usual.xyz"), std::vector<std::string>{});
+  EXPECT_EQ(warnings("near.xyz"), std::vector<std::string>{});
+  const std::vector<std::string> far = warnings("far.xyz");
+  ASSERT_EQ(far.size(), 1u);
+  EXPECT_NE(far[0].find(dir.file("far.xyz") + ": its points lie within"), std::string::npos) << far[0];
+  EXPECT_NE(far[0].find("nearly coincident"), std::string::npos) << far[0];
+  EXPECT_NE(far[0].find("its answer may mean little"), std::string::npos) << far[0];
+  for (const char* name : {"huge.xyz", "tiny.xyz"}) {
+    const std::vector<std::string> w = warnings(name);
+    ASSERT_EQ(w.size(), 1u) << name;
+    EXPECT_NE(w[0].find(std::string(name) + ": coordinates up to "), std::string::npos) << w[0];
+    EXPECT_NE(w[0].find("outside 1e-10 .. 1e+10"), std::string::npos) << w[0];
+  }
+  const std::vector<std::string> out = warnings("outliers.xyz");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NE(out[0].find("half of its points lie within"), std::string::npos) << out[0];
+  // Only the points the model takes count: the first 62 alone are a helix.
+  EXPECT_EQ(load_cloud(dir.file("outliers.xyz"), options(62)).warnings, std::vector<std::string>{});
+
+  // A mesh is judged by the points sampled on it, after what reading it repaired.
+  write_text(dir.file("far.obj"), "v 100000 100000 100000\nv 100000.5 100000 100000\nv 100000 100000.5 100000\n"
+                                  "v 100000 100000 100000.5\nf 1 2 3 4\n");
+  const std::vector<std::string> mesh = warnings("far.obj");
+  ASSERT_EQ(mesh.size(), 2u);
+  EXPECT_NE(mesh[0].find("split into triangles"), std::string::npos) << mesh[0];
+  EXPECT_TRUE(any_contains(mesh, "nearly coincident")) << mesh[1];
+  EXPECT_EQ(load_cloud(kShrec + "/alien/test/T124.obj", options(256)).warnings, std::vector<std::string>{});
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 
 #include "geograd/core/random.h"
 #include "geograd/io/checkpoint.h"
@@ -109,6 +110,19 @@ TEST(PointTrain, TwoEpochsLearnASeparableToySet) {
   int line_right = 0;
   for (const CloudClassification& each : r) line_right += each.label == 1;
   EXPECT_GE(line_right, 5);
+  for (const CloudClassification& each : r) EXPECT_EQ(each.warnings, std::vector<std::string>{}) << each.path;
+
+  // A line 1 unit long, 10^5 from the origin: float32 keeps 128 steps along it,
+  // so the model sees rounding noise. It still gets an answer, with a warning.
+  std::ofstream far(dir.file("far_line.xyz"));
+  for (int i = 0; i < 64; ++i) far << "100000 " << std::setprecision(9) << 100000 + i / 64.0 << " 100000\n";
+  far.close();
+  const std::vector<CloudClassification> f = classify_files(best, {dir.file("far_line.xyz")});
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].error, "");
+  ASSERT_EQ(f[0].warnings.size(), 1u);
+  EXPECT_NE(f[0].warnings[0].find(dir.file("far_line.xyz") + ": its points lie within"), std::string::npos)
+      << f[0].warnings[0];
 }
 
 TEST(PointTrain, ResumeContinuesExactlyWhereTheRunStopped) {

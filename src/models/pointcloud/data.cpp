@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
 #include <filesystem>
 
 #include "geograd/core/error.h"
@@ -25,6 +28,66 @@ uint64_t file_seed(uint64_t seed, const std::string& name) {
   uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a of the name: independent of listing order
   for (unsigned char c : name) h = (h ^ c) * 0x100000001b3ull;
   return hash_draw(seed ^ 0x9013a5ull, h);
+}
+
+namespace {
+
+std::string number(double x) {
+  std::ostringstream out;
+  out << std::setprecision(3) << x;
+  return out.str();
+}
+
+}  // namespace
+
+std::vector<std::string> scale_warnings(const std::vector<float>& xyz, const std::string& path) {
+  std::vector<std::string> w;
+  const size_t n = xyz.size() / 3;
+  double centre[3] = {0, 0, 0};
+  float magnitude = 0;
+  for (size_t i = 0; i < 3 * n; ++i) {
+    if (!std::isfinite(xyz[i])) return w;  // refused by the normalisation, naming the point
+    centre[i % 3] += xyz[i];
+    magnitude = std::max(magnitude, std::abs(xyz[i]));
+  }
+  if (n == 0) return w;
+  for (double& c : centre) c /= static_cast<double>(n);
+  double radius = 0;  // what the normalisation divides by
+  for (size_t i = 0; i < n; ++i) {
+    double d2 = 0;
+    for (int d = 0; d < 3; ++d) d2 += (xyz[3 * i + d] - centre[d]) * (xyz[3 * i + d] - centre[d]);
+    radius = std::max(radius, std::sqrt(d2));
+  }
+  if (!(radius > 0)) return w;  // all points in one place: refused by the normalisation
+  const std::string tail = ": the model has not seen such clouds, its answer may mean little";
+  if (magnitude > kAbsurdCoordinate || magnitude < 1 / kAbsurdCoordinate)
+    w.push_back(path + ": coordinates up to " + number(magnitude) + ", outside " + number(1 / kAbsurdCoordinate) +
+                " .. " + number(kAbsurdCoordinate) + " (values of another type read as coordinates, or a wrong unit?)" +
+                tail);
+  // float32 resolves the coordinates to steps of `step`; scaled into the unit
+  // sphere, a cloud spanning few such steps is rounding noise.
+  const double step =
+      static_cast<double>(std::nextafter(magnitude, std::numeric_limits<float>::infinity())) - magnitude;
+  if (step > kCoincidentStep * radius)
+    w.push_back(path + ": its points lie within " + number(radius) + " of their centre, at coordinates up to " +
+                number(magnitude) + ": scaled into the unit sphere, they sit on a grid of " + number(step / radius) +
+                " (float32 rounding), nearly coincident" + tail);
+  // The bulk of the cloud: half of the points around its per-axis median (the
+  // centroid would follow the outliers).
+  std::vector<double> axis(n), dist(n, 0.0);
+  for (int d = 0; d < 3; ++d) {
+    for (size_t i = 0; i < n; ++i) axis[i] = xyz[3 * i + d];
+    std::nth_element(axis.begin(), axis.begin() + n / 2, axis.end());
+    const double median = axis[n / 2];
+    for (size_t i = 0; i < n; ++i) dist[i] += (xyz[3 * i + d] - median) * (xyz[3 * i + d] - median);
+  }
+  std::nth_element(dist.begin(), dist.begin() + n / 2, dist.end());
+  const double bulk = std::sqrt(dist[n / 2]);
+  if (bulk < kConcentrated * radius)
+    w.push_back(path + ": half of its points lie within " + number(bulk / radius) +
+                " of its radius around their median (a few far points set the scale): scaled into the unit sphere, "
+                "they shrink to a dot" + tail);
+  return w;
 }
 
 namespace {
@@ -53,6 +116,7 @@ PointExample sample_mesh(const std::string& path, const std::vector<double>& ver
   ex.normals = std::move(s.normals);
   face_of = std::move(s.face);
   if (o.keep_original) ex.original_xyz = ex.xyz;
+  ex.warnings = scale_warnings(ex.xyz, path);
   const points::UnitSphereMap m = points::fit_unit_sphere(ex.xyz, path);
   if (map) *map = m;
   return ex;
@@ -69,7 +133,7 @@ PointExample load_cloud(const io::PointCloud& cloud, const std::string& path, co
   if (cloud.is_mesh()) {
     std::vector<int32_t> face_of;
     PointExample ex = sample_mesh(path, cloud.mesh.vertices, cloud.mesh.faces, o, face_of);
-    ex.warnings = cloud.mesh.warnings;
+    ex.warnings.insert(ex.warnings.begin(), cloud.mesh.warnings.begin(), cloud.mesh.warnings.end());
     return ex;
   }
   io::validate_point_cloud(cloud.xyz, o.num_points, path);
@@ -85,6 +149,7 @@ PointExample load_cloud(const io::PointCloud& cloud, const std::string& path, co
     ex.normals.assign(q, q + 3 * static_cast<int64_t>(o.num_points));
   }
   if (o.keep_original) ex.original_xyz = ex.xyz;
+  ex.warnings = scale_warnings(ex.xyz, path);
   points::fit_unit_sphere(ex.xyz, path);
   return ex;
 }

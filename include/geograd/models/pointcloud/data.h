@@ -50,7 +50,8 @@ struct PointExample {
   std::vector<float> face_centroids;
   std::vector<int32_t> face_labels;
   std::vector<float> original_xyz;    // N x 3 before normalisation (only with CloudOptions::keep_original)
-  std::vector<std::string> warnings;  // what reading the file repaired (polygons split into triangles)
+  // What reading the file repaired (polygons split into triangles), then scale_warnings'.
+  std::vector<std::string> warnings;
 };
 
 // What load_cloud needs to know.
@@ -65,7 +66,29 @@ struct CloudOptions {
 // The per-file sampling seed.
 uint64_t file_seed(uint64_t seed, const std::string& name);
 
-// One file (mesh or point cloud) as a normalised cloud; errors name `path`.
+// Clouds the unit-sphere normalisation cannot turn into anything like what a
+// model trains on still get an answer; these warnings (each naming `path`) say
+// how little it may mean. xyz: N x 3, the points the model sees, before
+// normalisation. A warning for each of:
+//   absurd coordinates  the largest |coordinate| above kAbsurdCoordinate or below
+//                       its inverse: no unit shapes are measured in gives these
+//                       (bytes of another type read as float, a wrong unit);
+//   nearly coincident   float32's step at the cloud's coordinates above
+//                       kCoincidentStep of its radius: in the unit sphere the points
+//                       sit on a grid that coarse (a small object far from the
+//                       origin: 1 m across at 10^5 m gives 0.016);
+//   concentrated        half of the points within kConcentrated of the radius
+//                       (the farthest point's distance from the centroid) around
+//                       their per-axis median: a few outliers set the scale and
+//                       the shape shrinks to a dot.
+// Non-finite, empty or coincident clouds get none: they are refused (load_cloud).
+inline constexpr double kAbsurdCoordinate = 1e10;
+inline constexpr double kCoincidentStep = 1e-3;
+inline constexpr double kConcentrated = 1e-2;
+std::vector<std::string> scale_warnings(const std::vector<float>& xyz, const std::string& path);
+
+// One file (mesh or point cloud) as a normalised cloud; errors name `path`;
+// `warnings` holds what reading it repaired and then scale_warnings'.
 PointExample load_cloud(const std::string& path, const CloudOptions& options);
 // The same for a file already read (by io::read_point_cloud) from `path`.
 PointExample load_cloud(const io::PointCloud& cloud, const std::string& path, const CloudOptions& options);
