@@ -121,6 +121,20 @@ pid_t dead_pid() {
   return pid;
 }
 
+// A folder this process has never written into (a process looks for stale
+// temporaries once per folder, so a repeated test must not reuse one).
+struct FreshDir {
+  ScratchDir scratch;
+  fs::path dir;
+  FreshDir() {
+    static int runs = 0;
+    dir = scratch.path() / ("run" + std::to_string(runs++));
+    fs::create_directories(dir);
+  }
+  std::string file(const std::string& name) const { return (dir / name).string(); }
+  const fs::path& path() const { return dir; }
+};
+
 struct LiveProcess {
   pid_t pid = -1;
   int fd = -1;
@@ -146,7 +160,7 @@ struct LiveProcess {
 }  // namespace
 
 TEST(AtomicFile, RemovesTheStaleTemporariesOfDeadProcessesOnly) {
-  ScratchDir dir;
+  FreshDir dir;
   LiveProcess live;
   ASSERT_GT(live.pid, 0);
   const std::string dead = std::to_string(dead_pid());
@@ -173,7 +187,7 @@ TEST(AtomicFile, RemovesTheStaleTemporariesOfDeadProcessesOnly) {
 }
 
 TEST(AtomicFile, ManyWritersIntoOneFolderEachRemoveTheirStaleTemporary) {
-  ScratchDir dir;
+  FreshDir dir;
   const std::string dead = std::to_string(dead_pid());
   constexpr int kFiles = 64;
   for (int i = 0; i < kFiles; ++i) write_bytes(dir.file("f" + std::to_string(i) + ".tmp." + dead), "stale");
