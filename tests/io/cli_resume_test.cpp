@@ -22,6 +22,14 @@ class CliResume : public geograd::testing::CliFixture {
     return "-q --threads 1 train --preset pointnet-cls --data '" + dir.file("toy") +
            "' --points 32 --epochs 2 --batch 4 --seed 3 --out '" + out + "'";
   }
+  // strace's command line for `args` to geograd. LeakSanitizer cannot run under
+  // ptrace (in the --sanitize build a traced run would end in its "fatal error",
+  // exit 1, whether or not it was killed), so traced runs go without it; the
+  // untraced runs keep it.
+  std::string traced(const std::string& strace_args, const std::string& args) {
+    return "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" strace -f -qq " + strace_args + " '" +
+           geograd::testing::kGeogradBinary + "' " + args;
+  }
   int shell(const std::string& cmd) {
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -59,9 +67,7 @@ TEST_F(CliResume, KilledAtEveryFileResumesToTheSameBits) {
   const std::string full = dir.file("full.safetensors");
   ASSERT_EQ(shell("'" + geograd::testing::kGeogradBinary + "' " + train_args(full)), 0);
   const std::string count = dir.file("renames.txt");
-  ASSERT_EQ(shell("strace -f -qq -e trace=rename -o '" + count + "' '" + geograd::testing::kGeogradBinary + "' " +
-                  train_args(dir.file("counted.safetensors"))),
-            0);
+  ASSERT_EQ(shell(traced("-e trace=rename -o '" + count + "'", train_args(dir.file("counted.safetensors")))), 0);
   const std::string trace = read_bytes(count);
   const int renames = static_cast<int>(std::count(trace.begin(), trace.end(), '\n'));
   ASSERT_GE(renames, 7) << "two epochs write at least best, last, metrics and curves, then last, metrics and curves";
@@ -70,9 +76,8 @@ TEST_F(CliResume, KilledAtEveryFileResumesToTheSameBits) {
     const fs::path run_dir = dir.path() / ("kill_" + std::to_string(n));
     fs::create_directories(run_dir);
     const std::string out = (run_dir / "m.safetensors").string();
-    const int killed = shell("strace -f -qq -o /dev/null -e trace=rename -e inject=rename:signal=KILL:when=" +
-                             std::to_string(n) + " '" + geograd::testing::kGeogradBinary + "' " + train_args(out) +
-                             " 2>/dev/null");
+    const int killed = shell(traced("-o /dev/null -e trace=rename -e inject=rename:signal=KILL:when=" + std::to_string(n),
+                                    train_args(out) + " 2>/dev/null"));
     EXPECT_NE(killed, 0) << "the run was not killed at rename " << n;
     const std::string last = (run_dir / "m.last.safetensors").string();
     const std::string resume = fs::exists(last) ? " --resume '" + last + "'" : "";
