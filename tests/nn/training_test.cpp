@@ -16,6 +16,15 @@ using namespace geograd::nn;
 using namespace geograd::optim;
 
 namespace {
+// A wall-clock bound, for the optimised build: ~0.2-0.4 s measured, 30 s is room
+// for a loaded machine. The --sanitize build (-O1, ASan) runs these products two
+// orders of magnitude slower (51.6 s for SGD on a 2-core EPYC under load 10), so
+// time means nothing there and is not checked.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kMaxSeconds = 1e300;
+#else
+constexpr double kMaxSeconds = 30.0;
+#endif
 struct Outcome {
   double first_loss, last_loss, accuracy, seconds;
 };
@@ -65,7 +74,7 @@ TEST(Training, MlpFitsSpiralsWithAdam) {
   report("Adam", o);
   EXPECT_GT(o.accuracy, 0.98);
   EXPECT_LT(o.last_loss, 0.1 * o.first_loss);
-  EXPECT_LT(o.seconds, 30.0);  // ~0.2-0.4 s measured; generous for loaded or sanitizer runs
+  EXPECT_LT(o.seconds, kMaxSeconds);
 }
 
 TEST(Training, MlpFitsSpiralsWithSgdMomentum) {
@@ -79,5 +88,5 @@ TEST(Training, MlpFitsSpiralsWithSgdMomentum) {
   report("SGD momentum", o);
   EXPECT_GT(o.accuracy, 0.98);
   EXPECT_LT(o.last_loss, 0.1 * o.first_loss);
-  EXPECT_LT(o.seconds, 30.0);  // ~0.2-0.4 s measured; generous for loaded or sanitizer runs
+  EXPECT_LT(o.seconds, kMaxSeconds);
 }
