@@ -1,6 +1,9 @@
 #include "dsr_remesh.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <map>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -19,6 +22,45 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Two charts beside a nearly straight curve may both fill the ear of three
+// consecutive samples on it (the curve's chord bends towards one chart in its UV
+// and towards the other in the other's): the same triangle twice, with opposite
+// orientations, folded onto each other. Dropping both leaves the chord between the
+// outer two samples shared by the two charts and the middle sample unused. Returns
+// how many such pairs were dropped.
+int64_t drop_folded_pairs(std::vector<int32_t>& faces) {
+  std::map<std::array<int32_t, 3>, std::vector<size_t>> by_corners;
+  for (size_t f = 0; f < faces.size() / 3; ++f) {
+    std::array<int32_t, 3> key{faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
+    std::sort(key.begin(), key.end());
+    by_corners[key].push_back(f);
+  }
+  std::vector<char> drop(faces.size() / 3, 0);
+  int64_t dropped = 0;
+  for (const auto& [key, list] : by_corners)
+    if (list.size() == 2) drop[list[0]] = drop[list[1]] = 1, ++dropped;
+  std::vector<int32_t> kept;
+  for (size_t f = 0; f < drop.size(); ++f)
+    if (!drop[f]) kept.insert(kept.end(), faces.begin() + 3 * f, faces.begin() + 3 * f + 3);
+  faces = std::move(kept);
+  return dropped;
+}
+
+// Vertices no face uses (interior samples a triangulation left out, middle samples
+// of dropped folds) removed, the faces renumbered.
+void drop_unused_vertices(std::vector<double>& vertices, std::vector<int32_t>& faces) {
+  std::vector<int32_t> id(vertices.size() / 3, -1);
+  for (int32_t v : faces) id[v] = 0;
+  std::vector<double> kept;
+  for (size_t v = 0; v < id.size(); ++v)
+    if (id[v] == 0) {
+      id[v] = static_cast<int32_t>(kept.size() / 3);
+      kept.insert(kept.end(), vertices.begin() + 3 * v, vertices.begin() + 3 * v + 3);
+    }
+  for (int32_t& v : faces) v = id[v];
+  vertices = std::move(kept);
+}
 
 }  // namespace
 
@@ -104,6 +146,11 @@ RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& optio
       out.faces.push_back(kept[v]);
     }
   }
+  const int64_t folds = drop_folded_pairs(out.faces);
+  if (folds > 0)
+    out.warnings.push_back(std::to_string(folds) + " pair(s) of charts filled the same boundary ear folded onto each "
+                           "other; both triangles dropped");
+  drop_unused_vertices(out.vertices, out.faces);
   out.stages.push_back({"stitching", seconds_since(t)});
   return out;
 }

@@ -70,6 +70,13 @@ TEST(Remesh, DsrKeepsTheBunnysShapeAtTheVertexBudget) {
   expect_good_remesh("bunny.off", o, 0.015);
 }
 
+// Cheburashka at 2,000 vertices with the default 300 steps once came out non-manifold:
+// two charts beside a nearly straight curve both filled the ear of three of its
+// samples, folded onto each other (dsr now drops such pairs and says so).
+TEST(Remesh, DsrKeepsCheburashkaManifoldWhereChartsFoldAnEar) {
+  expect_good_remesh("cheburashka.off", budget(2000, recon::RemeshMethod::Dsr), 0.03);
+}
+
 TEST(Remesh, TargetEdgeSetsTheEdgeLength) {
   const io::TriangleSoup sphere = icosphere(3);  // edges about 0.16
   RemeshOptions o;
