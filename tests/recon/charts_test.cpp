@@ -15,12 +15,12 @@
 
 #include "geograd/core/error.h"
 #include "geograd/io/mesh_io.h"
-#include "recon/shapes.h"
+#include "recon/test_meshes.h"
 
 namespace {
 
 using namespace geograd;
-using geograd::testing::grid_mesh;
+using geograd::testing::open_grid;
 using geograd::testing::icosphere;
 
 double length3(const io::TriangleSoup& m, int32_t a, int32_t b) {
@@ -122,7 +122,7 @@ INSTANTIATE_TEST_SUITE_P(Charts, RealMesh,
                          });
 
 TEST(Charts, APlaneIsOneChartWithoutDistortion) {
-  const io::TriangleSoup mesh = grid_mesh(20, 3.0);
+  const io::TriangleSoup mesh = open_grid(20, 3.0);
   const recon::Charts r = recon::make_charts(mesh);
   ASSERT_EQ(r.charts.size(), 1u);
   EXPECT_TRUE(r.failed.empty());
@@ -145,7 +145,7 @@ TEST(Charts, AClosedSphereNeedsSeveralDiscs) {
 }
 
 TEST(Charts, BadFacesFailAloneAndTheRestIsCharted) {
-  io::TriangleSoup mesh = grid_mesh(6);
+  io::TriangleSoup mesh = open_grid(6);
   const int32_t V = static_cast<int32_t>(mesh.num_vertices());
   mesh.faces.insert(mesh.faces.end(), {0, 0, 1});  // a repeated vertex
   mesh.vertices.insert(mesh.vertices.end(), {0.5, 0.5, 1.0, 2.0, 2.0, 0.0, 3.0, 2.0, 0.0, 4.0, 2.0, 0.0});
@@ -168,8 +168,8 @@ TEST(Charts, BadFacesFailAloneAndTheRestIsCharted) {
 }
 
 TEST(Charts, SeveralComponentsAndTinyMeshes) {
-  io::TriangleSoup mesh = grid_mesh(4);
-  const io::TriangleSoup other = grid_mesh(3);
+  io::TriangleSoup mesh = open_grid(4);
+  const io::TriangleSoup other = open_grid(3);
   const int32_t offset = static_cast<int32_t>(mesh.num_vertices());
   for (size_t i = 0; i < other.vertices.size(); i += 3)
     mesh.vertices.insert(mesh.vertices.end(), {other.vertices[i] + 5, other.vertices[i + 1], 1.0});
@@ -192,7 +192,7 @@ TEST(Charts, SeveralComponentsAndTinyMeshes) {
 TEST(Charts, OptionsOutOfRangeAreRefused) {
   recon::ChartOptions options;
   options.max_chart_vertices = 2;
-  EXPECT_THROW(recon::make_charts(grid_mesh(2), options), Error);
+  EXPECT_THROW(recon::make_charts(open_grid(2), options), Error);
 }
 
 }  // namespace

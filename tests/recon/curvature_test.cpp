@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "geograd/core/error.h"
-#include "recon/shapes.h"
+#include "recon/test_meshes.h"
 
 namespace {
 

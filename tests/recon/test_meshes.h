@@ -100,12 +100,22 @@ inline io::TriangleSoup torus(int nu, int nv, double R = 1, double r = 0.3) {
   return soup(v, grid_faces(nu, nv, true, true), "torus");
 }
 
-// The unit square in z = 0 as an n x n grid: one boundary loop.
-inline io::TriangleSoup open_grid(int n) {
+// The square [0, size]^2 in z = 0 as an n x n grid: one boundary loop.
+inline io::TriangleSoup open_grid(int n, double size = 1) {
   std::vector<double> v;
   for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) v.insert(v.end(), {double(i) / n, double(j) / n, 0});
+    for (int i = 0; i <= n; ++i) v.insert(v.end(), {size * i / n, size * j / n, 0});
   return soup(v, grid_faces(n, n, false, false), "grid");
+}
+
+// An open tube of radius r around the z axis, `around` x (`along` + 1) vertices,
+// z in [0, height], faces outward.
+inline io::TriangleSoup cylinder(int around, int along, double r, double height) {
+  std::vector<double> v;
+  for (int j = 0; j <= along; ++j)
+    for (int i = 0; i < around; ++i)
+      v.insert(v.end(), {r * std::cos(2 * M_PI * i / around), r * std::sin(2 * M_PI * i / around), height * j / along});
+  return soup(v, grid_faces(around, along, true, false), "cylinder");
 }
 
 }  // namespace geograd::testing
