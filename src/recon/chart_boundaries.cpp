@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "geograd/core/error.h"
+#include "geograd/recon/polygon.h"
 
 namespace geograd::recon {
 namespace {
@@ -32,31 +33,6 @@ struct DirectedEdge {
 };
 
 uint64_t key(int32_t a, int32_t b) { return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b); }
-
-// Whether the closed polygon (n x 2) has no two sides that meet other than
-// neighbours at their shared corner.
-bool is_simple_polygon(const std::vector<double>& p) {
-  const size_t n = p.size() / 2;
-  auto orient = [&](size_t a, size_t b, size_t c) {
-    const double v = (p[2 * b] - p[2 * a]) * (p[2 * c + 1] - p[2 * a + 1]) - (p[2 * b + 1] - p[2 * a + 1]) * (p[2 * c] - p[2 * a]);
-    return (v > 0) - (v < 0);
-  };
-  auto on_segment = [&](size_t a, size_t b, size_t c) {  // c on segment ab, given collinear
-    return std::min(p[2 * a], p[2 * b]) <= p[2 * c] && p[2 * c] <= std::max(p[2 * a], p[2 * b]) &&
-           std::min(p[2 * a + 1], p[2 * b + 1]) <= p[2 * c + 1] && p[2 * c + 1] <= std::max(p[2 * a + 1], p[2 * b + 1]);
-  };
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j) {
-      const size_t a = i, b = (i + 1) % n, c = j, d = (j + 1) % n;
-      if (b == c || d == a) continue;  // neighbouring sides
-      const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-      if (o1 != o2 && o3 != o4) return false;
-      if ((o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
-          (o4 == 0 && on_segment(c, d, b)))
-        return false;
-    }
-  return n >= 3;
-}
 
 double distance(const std::vector<double>& v, int32_t a, int32_t b) {
   return std::sqrt((v[3 * a] - v[3 * b]) * (v[3 * a] - v[3 * b]) + (v[3 * a + 1] - v[3 * b + 1]) * (v[3 * a + 1] - v[3 * b + 1]) +
@@ -264,7 +240,7 @@ ChartBoundaries sample_chart_boundaries(const io::TriangleSoup& mesh, const Char
   for (int round = 0; round < 8; ++round) {
     bool changed = false;
     for (size_t c = 0; c < charts.charts.size(); ++c) {
-      if (is_simple_polygon(out.chart_uv[c])) continue;
+      if (!polygon_crosses_itself(out.chart_uv[c])) continue;
       for (const Leg& l : legs[c])
         if (!kept[l.curve]) kept[l.curve] = 1, pieces[l.curve] = static_cast<int64_t>(curves[l.curve].vertices.size()) - 1, changed = true;
     }

@@ -16,6 +16,7 @@
 #include "geograd/recon/constrained_triangulation.h"
 #include "geograd/recon/inclusion_score.h"
 #include "geograd/recon/lift.h"
+#include "geograd/recon/polygon.h"
 #include "geograd/recon/regular_triangulation.h"
 #include "geograd/recon/triangle_shape.h"
 #include "geograd/recon/uv_locate.h"
@@ -31,36 +32,11 @@ constexpr double kEquilateral2 = 0.8660254037844386;  // twice the area of the u
 
 double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
-std::vector<double> values(const Tensor& t) {
-  const Tensor d = t.to(DType::F64);
-  return std::vector<double>(d.data<double>(), d.data<double>() + d.numel());
-}
+std::vector<double> values(const Tensor& t) { return t.to(DType::F64).to_vector<double>(); }
 
-double polygon_area(const std::vector<double>& uv, int64_t b) {
-  double a = 0;
-  for (int64_t i = 0; i < b; ++i) {
-    const int64_t j = (i + 1) % b;
-    a += cross2(uv[2 * i], uv[2 * i + 1], uv[2 * j], uv[2 * j + 1]);
-  }
-  return a / 2;
-}
-
-bool inside_polygon(const std::vector<double>& poly, double x, double y) {
-  const int64_t b = static_cast<int64_t>(poly.size() / 2);
-  bool in = false;
-  for (int64_t i = 0, j = b - 1; i < b; j = i++) {
-    const double xi = poly[2 * i], yi = poly[2 * i + 1], xj = poly[2 * j], yj = poly[2 * j + 1];
-    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
-  }
-  return in;
-}
-
-// Distance from (x, y) to segment (a, b), and the signed distance along its inward
-// (left, for a counter-clockwise polygon) normal.
-double segment_distance(double x, double y, double ax, double ay, double bx, double by) {
-  const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
-  const double t = len2 > 0 ? std::clamp(((x - ax) * dx + (y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
-  return std::hypot(x - ax - t * dx, y - ay - t * dy);
+// The first b points: the chart's boundary polygon.
+std::vector<double> first_points(const std::vector<double>& uv, int64_t b) {
+  return std::vector<double>(uv.begin(), uv.begin() + 2 * b);
 }
 
 // The chart's UV mesh: where a UV point lies, what it lifts to, and the local
@@ -116,7 +92,7 @@ std::vector<double> seed_interior(const std::vector<double>& poly, const ChartMe
   std::vector<std::vector<int32_t>> grid(static_cast<size_t>(gx * gy));
   for (int64_t a = 0; a < attempts; ++a) {
     const double x = rng.uniform(x0, x1), y = rng.uniform(y0, y1);
-    if (!inside_polygon(poly, x, y)) continue;
+    if (!polygon_contains(poly, x, y)) continue;
     const double r = 0.78 / chart.scale[chart.face_of(x, y)];
     bool ok = true;
     for (int64_t i = 0; i < b && ok; ++i) {
@@ -215,7 +191,7 @@ std::vector<int32_t> inside_faces(const std::vector<int32_t>& tris, const std::v
   for (size_t t = 0; t + 2 < tris.size(); t += 3) {
     const double x = (p[2 * tris[t]] + p[2 * tris[t + 1]] + p[2 * tris[t + 2]]) / 3;
     const double y = (p[2 * tris[t] + 1] + p[2 * tris[t + 1] + 1] + p[2 * tris[t + 2] + 1]) / 3;
-    if (inside_polygon(poly, x, y)) out.insert(out.end(), tris.begin() + t, tris.begin() + t + 3);
+    if (polygon_contains(poly, x, y)) out.insert(out.end(), tris.begin() + t, tris.begin() + t + 3);
   }
   return out;
 }
@@ -255,7 +231,7 @@ std::string check_tiling(const std::vector<double>& uv, int64_t b, const std::ve
   for (int64_t i = 0; i < b; ++i)
     if (!directed.count({static_cast<int32_t>(i), static_cast<int32_t>((i + 1) % b)}))
       return "boundary edge " + std::to_string(i) + "-" + std::to_string((i + 1) % b) + " is missing";
-  const double expected = polygon_area(uv, b);
+  const double expected = polygon_area(first_points(uv, b));
   if (std::abs(area - expected) > 1e-9 * std::max(1.0, expected))
     return "faces cover " + std::to_string(area) + " of the chart's area " + std::to_string(expected);
   return "";
@@ -270,7 +246,7 @@ ChartRemeshResult remesh_chart(const ChartDomain& domain, const ChartRemeshOptio
   ChartDomain d = domain;  // in target edge lengths from here on
   for (auto* v : {&d.uv, &d.xyz, &d.boundary_uv, &d.boundary_xyz})
     for (double& x : *v) x /= L;
-  const double area = polygon_area(d.boundary_uv, b);
+  const double area = polygon_area(d.boundary_uv);
   GEOGRAD_CHECK(area > 0, "remesh_chart: the boundary is not counter-clockwise in UV (signed area ", area * L * L, ")");
   const ChartMesh chart(d);
 

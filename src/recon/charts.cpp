@@ -14,6 +14,7 @@
 
 #include "geograd/core/error.h"
 #include "geograd/recon/lscm.h"
+#include "geograd/recon/polygon.h"
 #include "geograd/recon/shape_approximation.h"
 
 namespace geograd::recon {
@@ -132,27 +133,10 @@ std::pair<int32_t, int32_t> far_pins(const Piece& p, const std::vector<int32_t>&
   return {a, farthest(a)};
 }
 
-bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const double d1 = cross2(b - a, c - a), d2 = cross2(b - a, d - a), d3 = cross2(d - c, a - c),
-               d4 = cross2(d - c, b - c);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
-  auto on = [](const Vec2& p, const Vec2& q, const Vec2& r, double o) {  // r on segment pq
-    return o == 0 && std::min(p.x(), q.x()) <= r.x() && r.x() <= std::max(p.x(), q.x()) &&
-           std::min(p.y(), q.y()) <= r.y() && r.y() <= std::max(p.y(), q.y());
-  };
-  return on(a, b, c, d1) || on(a, b, d, d2) || on(c, d, a, d3) || on(c, d, b, d4);
-}
-
 bool boundary_self_intersects(const std::vector<double>& uv, const std::vector<int32_t>& loop) {
-  const size_t n = loop.size();
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // neighbours through the closing edge
-      if (segments_cross(uv_of(uv, loop[i]), uv_of(uv, loop[(i + 1) % n]), uv_of(uv, loop[j]),
-                         uv_of(uv, loop[(j + 1) % n])))
-        return true;
-    }
-  return false;
+  std::vector<double> polygon;
+  for (int32_t v : loop) polygon.insert(polygon.end(), {uv[2 * v], uv[2 * v + 1]});
+  return loop.size() >= 3 && polygon_crosses_itself(polygon);
 }
 
 std::string fixed(double x) {

@@ -17,10 +17,7 @@
 namespace geograd::recon {
 namespace {
 
-std::vector<double> as_doubles(const Tensor& t) {
-  const Tensor d = t.to(DType::F64);
-  return std::vector<double>(d.data<double>(), d.data<double>() + d.numel());
-}
+std::vector<double> as_doubles(const Tensor& t) { return t.to(DType::F64).to_vector<double>(); }
 
 // i's K nearest other points, nearest first. The search asks for K + 1 so that i
 // itself (distance 0, but perhaps behind duplicates of smaller index) can be dropped.
@@ -47,20 +44,15 @@ struct Candidate {
 
 // The T pairs of point i's neighbours whose power vertices lie nearest p_i, T / 4
 // per quadrant first.
-void choose_pairs(const std::vector<double>& p, const std::vector<double>& w, const int32_t* nb, int64_t i, int64_t K,
-                  int64_t T, int32_t* out) {
-  std::vector<std::array<double, 3>> h(static_cast<size_t>(K));
-  for (int64_t k = 0; k < K; ++k) {
-    const double dx = p[2 * nb[k]] - p[2 * i], dy = p[2 * nb[k] + 1] - p[2 * i + 1], r = std::hypot(dx, dy);
-    h[k] = r == 0 ? std::array<double, 3>{0, 0, -1e10}
-                  : std::array<double, 3>{dx / r, dy / r, -(r / 2 + (w[i] - w[nb[k]]) / (2 * r))};
-  }
+// h: point i's K half-planes, K x 3 (its rows of power_bisectors).
+void choose_pairs(const double* h, int64_t K, int64_t T, int32_t* out) {
   std::array<std::vector<Candidate>, 4> quadrant;
   for (int64_t a = 0; a < K; ++a)
     for (int64_t b = a + 1; b < K; ++b) {
-      const double z = h[a][0] * h[b][1] - h[a][1] * h[b][0];
+      const double *ha = h + 3 * a, *hb = h + 3 * b;
+      const double z = ha[0] * hb[1] - ha[1] * hb[0];
       if (std::abs(z) < 1e-6) continue;  // parallel bisectors: PowerVertices' sentinel
-      const double x = (h[a][1] * h[b][2] - h[a][2] * h[b][1]) / z, y = (h[a][2] * h[b][0] - h[a][0] * h[b][2]) / z;
+      const double x = (ha[1] * hb[2] - ha[2] * hb[1]) / z, y = (ha[2] * hb[0] - ha[0] * hb[2]) / z;
       quadrant[(x < 0 ? 2 : 0) + (y < 0 ? 1 : 0)].push_back(
           {x * x + y * y, static_cast<int32_t>(a), static_cast<int32_t>(b)});
     }
@@ -103,10 +95,16 @@ InclusionCandidates inclusion_candidates(const Tensor& points, const Tensor& wei
   const std::vector<int32_t> nb = nearest_others(points, K);
   InclusionCandidates out;
   out.neighbours = Tensor::from_vector(nb, Shape{n, K});
+  Tensor half_planes;
+  {
+    NoGradGuard no_grad;
+    half_planes = power_bisectors(Tensor::from_vector(p, Shape{n, 2}), Tensor::from_vector(w, Shape{n}), out.neighbours);
+  }
+  const double* h = half_planes.data<double>();
   out.pairs = Tensor::empty(Shape{n, T, 2}, DType::I32);
   int32_t* pq = out.pairs.data<int32_t>();
   parallel_for(n, 8, [&](int64_t i0, int64_t i1) {
-    for (int64_t i = i0; i < i1; ++i) choose_pairs(p, w, nb.data() + i * K, i, K, T, pq + 2 * i * T);
+    for (int64_t i = i0; i < i1; ++i) choose_pairs(h + 3 * i * K, K, T, pq + 2 * i * T);
   });
   return out;
 }
