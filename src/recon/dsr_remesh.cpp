@@ -38,8 +38,16 @@ int64_t drop_folded_pairs(std::vector<int32_t>& faces) {
   }
   std::vector<char> drop(faces.size() / 3, 0);
   int64_t dropped = 0;
+  // Opposite orientations: one face's corners are the other's reversed, so its
+  // first corner is followed by different vertices in the two.
+  auto follows = [&](size_t f, int32_t v) {
+    for (int k = 0; k < 3; ++k)
+      if (faces[3 * f + k] == v) return faces[3 * f + (k + 1) % 3];
+    return -1;
+  };
   for (const auto& [key, list] : by_corners)
-    if (list.size() == 2) drop[list[0]] = drop[list[1]] = 1, ++dropped;
+    if (list.size() == 2 && follows(list[0], key[0]) != follows(list[1], key[0]))
+      drop[list[0]] = drop[list[1]] = 1, ++dropped;
   std::vector<int32_t> kept;
   for (size_t f = 0; f < drop.size(); ++f)
     if (!drop[f]) kept.insert(kept.end(), faces.begin() + 3 * f, faces.begin() + 3 * f + 3);
@@ -120,9 +128,17 @@ RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& optio
     options.progress(line);
   });
   out.stages.push_back({"optimisation", seconds_since(t)});
-  for (int64_t c = 0; c < n; ++c)
+  int64_t exact = 0, constrained = 0;
+  for (int64_t c = 0; c < n; ++c) {
     if (!failures[c].empty())
       out.warnings.push_back("chart " + std::to_string(c) + " filled without interior vertices: " + failures[c]);
+    exact += pieces[c].exact_fallback && !pieces[c].constrained_fallback;
+    constrained += pieces[c].constrained_fallback;
+  }
+  if (exact + constrained > 0)
+    out.warnings.push_back("of " + std::to_string(n) + " charts, " + std::to_string(exact) +
+                           " took the exact regular triangulation and " + std::to_string(constrained) +
+                           " the constrained Delaunay one (their soft triangles did not tile them)");
 
   t = Clock::now();
   out.vertices = boundaries.samples;
