@@ -16,8 +16,7 @@ RemeshOptions with_steps(RemeshOptions options, int default_steps) {
 }
 
 // The edge length options ask for: given, or for about target_vertices vertices
-// (equilateral triangles of side L have area sqrt(3)/4 L^2, and a closed mesh has
-// V = F / 2), or the input's mean edge length.
+// (cgal::edge_for_vertices), or the input's mean edge length.
 double target_edge_of(const io::TriangleSoup& mesh, const RemeshOptions& options) {
   if (options.target_edge > 0) return options.target_edge;
   double area = 0, edges = 0;
@@ -34,9 +33,8 @@ double target_edge_of(const io::TriangleSoup& mesh, const RemeshOptions& options
       edges += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
     }
   }
-  const double L = options.target_vertices > 0
-                       ? std::sqrt(2 * area / (std::sqrt(3.0) * static_cast<double>(options.target_vertices)))
-                       : edges / (3.0 * static_cast<double>(mesh.num_faces()));
+  const double L = options.target_vertices > 0 ? cgal::edge_for_vertices(area, options.target_vertices)
+                                                : edges / (3.0 * static_cast<double>(mesh.num_faces()));
   GEOGRAD_CHECK(L > 0 && std::isfinite(L), mesh.source, ": remesh: the mesh has no area");
   return L;
 }

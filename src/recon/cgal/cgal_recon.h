@@ -1,6 +1,7 @@
 #pragma once
 // What recon's CGAL code (src/recon/cgal/*.cpp, compiled with CGAL's flags) gives
 // the rest of recon, in plain types: this header includes no CGAL.
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -21,6 +22,12 @@ ClosestFaces closest_faces(const io::TriangleSoup& mesh, const std::vector<float
 // Pairs of faces intersecting other than in a shared edge or vertex (see
 // recon/mesh_quality.h for what is counted on a non-manifold mesh).
 int64_t self_intersections(const io::TriangleSoup& mesh);
+
+// The edge length of equilateral triangles covering `area` with about `vertices`
+// vertices: side L has area sqrt(3)/4 L^2, and a closed mesh has V = F / 2.
+inline double edge_for_vertices(double area, int64_t vertices) {
+  return std::sqrt(2 * area / (std::sqrt(3.0) * static_cast<double>(vertices)));
+}
 
 // recon::remesh with RemeshMethod::Isotropic (options already checked).
 RemeshResult isotropic_remesh(const io::TriangleSoup& mesh, const RemeshOptions& options);

@@ -189,8 +189,7 @@ RemeshResult isotropic_remesh(const io::TriangleSoup& soup, const RemeshOptions&
   const int64_t budget = options.target_vertices;
   double L = options.target_edge;
   if (budget > 0) {
-    // Equilateral triangles of side L have area sqrt(3)/4 L^2; a closed mesh has V = F / 2.
-    L = std::sqrt(2 * PMP::area(input) / (std::sqrt(3.0) * static_cast<double>(budget)));
+    L = edge_for_vertices(PMP::area(input), budget);
   } else if (L <= 0) {
     L = mean_edge_length(input);
   }
