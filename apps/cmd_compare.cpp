@@ -23,28 +23,31 @@ const char* const kJsonLayout =
     "--json prints one object: the distances as numbers (chamfer_l1, chamfer_l2, hausdorff, normal_consistency, "
     "fscore, threshold, samples), and each per-mesh quantity as {\"a\": ..., \"b\": ...} (vertices, faces, "
     "degenerate_faces, min_angle_deg, angles_30_90, radius_ratio, manifold, boundary_loops, components, genus, "
-    "self_intersections). genus is null for a mesh with a non-manifold edge or vertex.\n";
+    "self_intersections, curvature_alignment, alignment_angle_deg: the edges against A's principal curvature "
+    "directions). genus is null for a mesh with a non-manifold edge or vertex.\n";
 
 // One per-mesh row: its JSON key, its text label and how to show a value.
 struct Row {
   const char* key;
   const char* label;
-  std::function<json(const recon::MeshQuality&)> value;
+  std::function<json(const recon::MeshQuality&, const recon::CurvatureAlignment&)> value;
 };
 
 const std::vector<Row>& rows() {
   static const std::vector<Row> r = {
-      {"vertices", "vertices", [](const auto& q) { return json(q.vertices); }},
-      {"faces", "faces", [](const auto& q) { return json(q.faces); }},
-      {"degenerate_faces", "degenerate faces", [](const auto& q) { return json(q.degenerate_faces); }},
-      {"min_angle_deg", "min angle (deg)", [](const auto& q) { return json(q.min_angle_deg); }},
-      {"angles_30_90", "angles in [30, 90]", [](const auto& q) { return json(q.angles_30_90); }},
-      {"radius_ratio", "radius ratio 2r/R", [](const auto& q) { return json(q.radius_ratio); }},
-      {"manifold", "manifold", [](const auto& q) { return json(q.manifold()); }},
-      {"boundary_loops", "boundary loops", [](const auto& q) { return json(q.boundary_loops); }},
-      {"components", "components", [](const auto& q) { return json(q.components); }},
-      {"genus", "genus", [](const auto& q) { return q.has_genus ? json(q.genus) : json(nullptr); }},
-      {"self_intersections", "self-intersections", [](const auto& q) { return json(q.self_intersections); }},
+      {"vertices", "vertices", [](const auto& q, const auto&) { return json(q.vertices); }},
+      {"faces", "faces", [](const auto& q, const auto&) { return json(q.faces); }},
+      {"degenerate_faces", "degenerate faces", [](const auto& q, const auto&) { return json(q.degenerate_faces); }},
+      {"min_angle_deg", "min angle (deg)", [](const auto& q, const auto&) { return json(q.min_angle_deg); }},
+      {"angles_30_90", "angles in [30, 90]", [](const auto& q, const auto&) { return json(q.angles_30_90); }},
+      {"radius_ratio", "radius ratio 2r/R", [](const auto& q, const auto&) { return json(q.radius_ratio); }},
+      {"manifold", "manifold", [](const auto& q, const auto&) { return json(q.manifold()); }},
+      {"boundary_loops", "boundary loops", [](const auto& q, const auto&) { return json(q.boundary_loops); }},
+      {"components", "components", [](const auto& q, const auto&) { return json(q.components); }},
+      {"genus", "genus", [](const auto& q, const auto&) { return q.has_genus ? json(q.genus) : json(nullptr); }},
+      {"self_intersections", "self-intersections", [](const auto& q, const auto&) { return json(q.self_intersections); }},
+      {"curvature_alignment", "curvature alignment", [](const auto&, const auto& a) { return json(a.measure); }},
+      {"alignment_angle_deg", "  edge to d1 (deg)", [](const auto&, const auto& a) { return json(a.angle_deg); }},
   };
   return r;
 }
@@ -75,7 +78,7 @@ void print_text(const recon::MeshComparison& c, const std::string& a, const std:
       {"  recall (A near B)", c.recall}};
   for (const auto& [label, v] : distances) o << "  " << pad(label, 24) << text(v) << "\n";
   o << "  " << pad("", 24) << pad("A", 12) << "B\n";
-  for (const Row& r : rows()) o << "  " << pad(r.label, 24) << pad(text(r.value(c.a)), 12) << text(r.value(c.b)) << "\n";
+  for (const Row& r : rows()) o << "  " << pad(r.label, 24) << pad(text(r.value(c.a, c.alignment_a)), 12) << text(r.value(c.b, c.alignment_b)) << "\n";
 }
 
 }  // namespace
@@ -112,7 +115,7 @@ Command add_compare_command(CLI::App& app, const Globals& globals) {
                       {"fscore", c.fscore},
                       {"threshold", c.threshold},
                       {"samples", c.samples}};
-            for (const Row& r : rows()) j[r.key] = {{"a", r.value(c.a)}, {"b", r.value(c.b)}};
+            for (const Row& r : rows()) j[r.key] = {{"a", r.value(c.a, c.alignment_a)}, {"b", r.value(c.b, c.alignment_b)}};
             print_json(j);
           }};
 }

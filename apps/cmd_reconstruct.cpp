@@ -1,7 +1,8 @@
 // geograd reconstruct INPUT --out OUT.(ply|obj) [--target-edge L | --vertices N]
-// [--method M] [--steps K] [--seed S] [--json]: remeshes INPUT (recon/remesh.h)
-// and writes the result, with its size, the time of each stage, the shape of
-// its triangles and its self-intersecting face pairs.
+// [--method M] [--adaptive] [--align curvature] [--steps K] [--seed S] [--json]:
+// remeshes INPUT (recon/remesh.h) and writes the result, with its size, the time of
+// each stage, the shape of its triangles, its self-intersecting face pairs and the
+// charts that failed.
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -34,6 +35,7 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
     std::string input, out;
     recon::RemeshOptions remesh;
     std::string method = recon::remesh_method_name(recon::RemeshMethod::Isotropic);
+    std::string align = "none";
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -55,6 +57,12 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
                   "Remeshing method: isotropic (CGAL's isotropic remeshing, the baseline; default) or dsr "
                   "(differentiable surface triangulation, chart by chart)")
       ->check(CLI::IsMember(names));
+  sub->add_flag("--adaptive", opt->remesh.adaptive,
+               "dsr: edges following curvature, up to 4.6 times shorter where the surface bends most, at the same "
+               "vertex budget");
+  sub->add_option("--align", opt->align, "dsr: none (default) or curvature (edges pulled along the principal curvature "
+                                         "directions)")
+      ->check(CLI::IsMember({"none", "curvature"}));
   sub->add_option("--sharp-angle", opt->remesh.sharp_angle_deg,
                   "Edges whose faces turn by more than this many degrees are kept as features (default 60; 180: "
                   "none)")
@@ -69,6 +77,7 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
             check_not_input(opt->out, {opt->input});
             for (const auto& [name, method] : recon::remesh_methods())
               if (name == opt->method) opt->remesh.method = method;
+            opt->remesh.align_curvature = opt->align == "curvature";
             opt->remesh.progress = [&globals](const std::string& line) { log(globals) << line << std::endl; };
             const io::TriangleSoup input = io::read_mesh(opt->input, {io::PolygonPolicy::FanTriangulate});
             warn(globals, input.warnings);
@@ -83,9 +92,11 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
             for (const recon::RemeshStage& s : r.stages) total += s.seconds;
 
             if (opt->json) {
-              nlohmann::ordered_json seconds;
+              nlohmann::ordered_json seconds, failed = nlohmann::ordered_json::array();
               for (const recon::RemeshStage& s : r.stages) seconds[s.name] = s.seconds;
               seconds["total"] = total;
+              for (const recon::RemeshFailure& f : r.failed_charts)
+                failed.push_back({{"chart", f.chart}, {"faces", f.faces}, {"reason", f.reason}, {"outcome", f.outcome}});
               print_json({{"file", opt->input},
                           {"out", opt->out},
                           {"method", recon::remesh_method_name(opt->remesh.method)},
@@ -99,6 +110,7 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
                           {"manifold", q.manifold()},
                           {"self_intersections", q.self_intersections},
                           {"seconds", seconds},
+                          {"failed_charts", failed},
                           {"warnings", r.warnings}});
               return;
             }
@@ -112,7 +124,10 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
                           "min angle %.2f deg, angles in [30, 90] %.4f, radius ratio %.4f, %s, %lld self-intersections\n",
                           q.min_angle_deg, q.angles_30_90, q.radius_ratio, q.manifold() ? "manifold" : "not manifold",
                           static_cast<long long>(q.self_intersections));
-            o << buf << "seconds:";
+            o << buf;
+            if (!r.failed_charts.empty())
+              o << r.failed_charts.size() << " part(s) not remeshed (charts that failed; the warnings say why)\n";
+            o << "seconds:";
             for (const recon::RemeshStage& s : r.stages) {
               std::snprintf(buf, sizeof buf, " %s %.3f", s.name.c_str(), s.seconds);
               o << buf;

@@ -41,12 +41,17 @@ double distance(const std::vector<double>& v, int32_t a, int32_t b) {
 
 }  // namespace
 
-ChartBoundaries sample_chart_boundaries(const io::TriangleSoup& mesh, const Charts& charts, double target_edge) {
+ChartBoundaries sample_chart_boundaries(const io::TriangleSoup& mesh, const Charts& charts, double target_edge,
+                                        const std::vector<double>& edge_scale) {
   GEOGRAD_CHECK(target_edge > 0 && std::isfinite(target_edge), "sample_chart_boundaries: target edge ", target_edge,
                 " must be positive");
   const int64_t V = mesh.num_vertices(), F = mesh.num_faces();
   GEOGRAD_CHECK(static_cast<int64_t>(charts.face_chart.size()) == F, "sample_chart_boundaries: ",
                 charts.face_chart.size(), " face labels for ", F, " faces");
+  GEOGRAD_CHECK(edge_scale.empty() || static_cast<int64_t>(edge_scale.size()) == V, "sample_chart_boundaries: ",
+                edge_scale.size(), " edge scales for ", V, " vertices");
+  for (double s : edge_scale)
+    GEOGRAD_CHECK(s > 0 && std::isfinite(s), "sample_chart_boundaries: edge scale ", s, " is not positive");
 
   // The regions on the sides of every edge; an edge between two (or more) is a boundary edge.
   std::unordered_map<uint64_t, std::vector<int32_t>> sides;
@@ -150,7 +155,10 @@ ChartBoundaries sample_chart_boundaries(const io::TriangleSoup& mesh, const Char
   for (size_t c = 0; c < curves.size(); ++c) {
     const auto& vs = curves[c].vertices;
     length[c].assign(vs.size(), 0.0);
-    for (size_t e = 0; e + 1 < vs.size(); ++e) length[c][e + 1] = length[c][e] + distance(mesh.vertices, vs[e], vs[e + 1]);
+    for (size_t e = 0; e + 1 < vs.size(); ++e) {
+      const double local = edge_scale.empty() ? 1.0 : (edge_scale[vs[e]] + edge_scale[vs[e + 1]]) / 2;
+      length[c][e + 1] = length[c][e] + distance(mesh.vertices, vs[e], vs[e + 1]) / local;
+    }
     kept[c] = edge_regions[curves[c].first_edge].count(kUnchartered) > 0;
     const bool closed = vs.front() == vs.back();
     pieces[c] = kept[c] ? static_cast<int64_t>(vs.size()) - 1

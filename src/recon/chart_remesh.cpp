@@ -11,6 +11,7 @@
 #include "geograd/autograd/grad_mode.h"
 #include "geograd/core/error.h"
 #include "geograd/core/random.h"
+#include "geograd/ops/activation.h"
 #include "geograd/ops/ops.h"
 #include "geograd/optim/adam.h"
 #include "geograd/recon/constrained_triangulation.h"
@@ -29,6 +30,11 @@ constexpr double kRepulsionRange = 0.8; // edge lengths
 constexpr double kLearningRate = 0.01;  // edge lengths per step
 constexpr double kMaxWeight = 0.5;      // squared edge lengths: a weight cannot hide a neighbour
 constexpr double kEquilateral2 = 0.8660254037844386;  // twice the area of the unit equilateral triangle
+// The alignment loss (in [-1, 0]) beside area + angle (each ~1 at the start): on
+// spot at 2,000 vertices 5 lowers the mean edge-to-direction angle from 15 to 12
+// degrees at the same share of good angles; 20 reaches 9.5 degrees but costs 3%.
+constexpr double kAlignWeight = 5;
+constexpr double kAlignSoftness = 50;   // the soft maximum's inverse temperature on dot products in [-1, 1]
 
 double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
@@ -39,18 +45,28 @@ std::vector<double> first_points(const std::vector<double>& uv, int64_t b) {
   return std::vector<double>(uv.begin(), uv.begin() + 2 * b);
 }
 
-// The chart's UV mesh: where a UV point lies, what it lifts to, and the local
-// scale of the parameterisation.
+// What the fields of the chart's mesh say at some points (constants for the loss).
+struct PointFields {
+  std::vector<double> edge;        // n: local edge length (in target edges)
+  std::vector<double> direction;   // n x 3: the principal direction of the nearest mesh vertex (signs do not
+                                   // average, so none is interpolated); empty without alignment
+  std::vector<double> anisotropy;  // n, likewise
+};
+
+// The chart's UV mesh: where a UV point lies, what it lifts to, the local
+// scale of the parameterisation, and the per-vertex fields.
 struct ChartMesh {
   UvLocator locator;
   Tensor uv, xyz, triangles;  // (m, 2), (m, 3), int32 (f, 3): the lift's constants
   std::vector<double> scale;  // per face: sqrt(3-D area / UV area)
+  const ChartDomain& domain;
 
   explicit ChartMesh(const ChartDomain& d)
       : locator(d.uv, d.faces),
         uv(Tensor::from_vector(d.uv, Shape{static_cast<int64_t>(d.uv.size() / 2), 2})),
         xyz(Tensor::from_vector(d.xyz, Shape{static_cast<int64_t>(d.xyz.size() / 3), 3})),
-        triangles(Tensor::from_vector(d.faces, Shape{static_cast<int64_t>(d.faces.size() / 3), 3})) {
+        triangles(Tensor::from_vector(d.faces, Shape{static_cast<int64_t>(d.faces.size() / 3), 3})),
+        domain(d) {
     for (size_t t = 0; t < d.faces.size(); t += 3) {
       const int32_t a = d.faces[t], b = d.faces[t + 1], c = d.faces[t + 2];
       const double twice_uv = cross2(d.uv[2 * b] - d.uv[2 * a], d.uv[2 * b + 1] - d.uv[2 * a + 1],
@@ -65,6 +81,25 @@ struct ChartMesh {
   }
 
   int32_t face_of(double x, double y) const { return locator.locate({x, y}).face[0]; }
+  bool aligned() const { return !domain.direction.empty(); }
+
+  PointFields fields_at(const std::vector<double>& points) const {
+    const UvLocation at = locator.locate(points);
+    PointFields out;
+    for (size_t i = 0; i < at.face.size(); ++i) {
+      const int32_t* corner = &domain.faces[3 * static_cast<size_t>(at.face[i])];
+      const double* b = &at.bary[3 * i];
+      double edge = 0;
+      for (int k = 0; k < 3; ++k) edge += b[k] * (domain.edge_scale.empty() ? 1.0 : domain.edge_scale[corner[k]]);
+      out.edge.push_back(edge);
+      if (!aligned()) continue;
+      const int32_t nearest = corner[std::max_element(b, b + 3) - b];
+      out.direction.insert(out.direction.end(), domain.direction.begin() + 3 * nearest,
+                           domain.direction.begin() + 3 * nearest + 3);
+      out.anisotropy.push_back(domain.anisotropy[nearest]);
+    }
+    return out;
+  }
   Tensor faces_of(const Tensor& points) const {
     return Tensor::from_vector(locator.locate(values(points)).face, Shape{points.size(0)});
   }
@@ -75,7 +110,7 @@ struct ChartMesh {
 
 // Interior samples by dart throwing: at least 0.78 local edge lengths apart (the
 // density of an equilateral mesh of unit edges, for random sequential packing) and
-// 0.6 from the boundary.
+// 0.6 from the boundary. Local: the size field over the parameterisation's scale.
 std::vector<double> seed_interior(const std::vector<double>& poly, const ChartMesh& chart, uint64_t seed) {
   const int64_t b = static_cast<int64_t>(poly.size() / 2);
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
@@ -83,9 +118,11 @@ std::vector<double> seed_interior(const std::vector<double>& poly, const ChartMe
     x0 = std::min(x0, poly[2 * i]), x1 = std::max(x1, poly[2 * i]);
     y0 = std::min(y0, poly[2 * i + 1]), y1 = std::max(y1, poly[2 * i + 1]);
   }
+  double smallest = 1;
+  for (double e : chart.domain.edge_scale) smallest = std::min(smallest, e);
   Rng rng(seed);
   std::vector<double> pts;
-  const int64_t attempts = static_cast<int64_t>(60 * (x1 - x0 + 1) * (y1 - y0 + 1)) + 100;
+  const int64_t attempts = static_cast<int64_t>(60 * (x1 - x0 + 1) * (y1 - y0 + 1) / (smallest * smallest)) + 100;
   // Uniform grid of cell 0.5 for the neighbour test.
   const double cell = 0.5;
   const int64_t gx = static_cast<int64_t>((x1 - x0) / cell) + 1, gy = static_cast<int64_t>((y1 - y0) / cell) + 1;
@@ -93,11 +130,11 @@ std::vector<double> seed_interior(const std::vector<double>& poly, const ChartMe
   for (int64_t a = 0; a < attempts; ++a) {
     const double x = rng.uniform(x0, x1), y = rng.uniform(y0, y1);
     if (!polygon_contains(poly, x, y)) continue;
-    const double r = 0.78 / chart.scale[chart.face_of(x, y)];
+    const double edge = chart.fields_at({x, y}).edge[0], r = 0.78 * edge / chart.scale[chart.face_of(x, y)];
     bool ok = true;
     for (int64_t i = 0; i < b && ok; ++i) {
       const int64_t j = (i + 1) % b;
-      ok = segment_distance(x, y, poly[2 * i], poly[2 * i + 1], poly[2 * j], poly[2 * j + 1]) >= 0.6;
+      ok = segment_distance(x, y, poly[2 * i], poly[2 * i + 1], poly[2 * j], poly[2 * j + 1]) >= 0.6 * edge;
     }
     const int64_t cx = static_cast<int64_t>((x - x0) / cell), cy = static_cast<int64_t>((y - y0) / cell);
     const int64_t reach = static_cast<int64_t>(std::ceil(r / cell));
@@ -119,6 +156,11 @@ struct Frame {
   Tensor corners;                  // int32 (n T, 3): the candidate triangles' vertices
   Tensor faces;                    // int32 (n): each point's UV face
   Tensor edge_a, edge_normal;      // (m_interior, 2): nearest boundary edge's start and inward normal
+  Tensor target_area;              // (n T): twice the equilateral area at the mean local edge of the corners
+  Tensor interior_edge;            // (m_interior): the local edge length at each interior point
+  Tensor ends[3];                  // int32 (n T) each: the candidate triangles' corners one by one (alignment)
+  Tensor direction;                // (n T, 3): the principal direction at each candidate's first corner
+  Tensor anisotropy;               // (n)
 };
 
 Frame make_frame(const std::vector<double>& p, const std::vector<double>& w, int64_t b, const ChartMesh& chart,
@@ -139,6 +181,26 @@ Frame make_frame(const std::vector<double>& p, const std::vector<double>& w, int
     }
   f.corners = Tensor::from_vector(corners, Shape{n * T, 3});
   f.faces = Tensor::from_vector(chart.locator.locate(p).face, Shape{n});
+  const PointFields fields = chart.fields_at(p);
+  std::vector<double> target(static_cast<size_t>(n * T));
+  for (int64_t q = 0; q < n * T; ++q) {
+    const double e = (fields.edge[corners[3 * q]] + fields.edge[corners[3 * q + 1]] + fields.edge[corners[3 * q + 2]]) / 3;
+    target[q] = kEquilateral2 * e * e;
+  }
+  f.target_area = Tensor::from_vector(target, Shape{n * T});
+  f.interior_edge = Tensor::from_vector(std::vector<double>(fields.edge.begin() + b, fields.edge.end()), Shape{n - b});
+  if (chart.aligned()) {
+    std::vector<int32_t> ends[3];
+    std::vector<double> direction;
+    for (int64_t q = 0; q < n * T; ++q) {
+      for (int k = 0; k < 3; ++k) ends[k].push_back(corners[3 * q + k]);
+      direction.insert(direction.end(), fields.direction.begin() + 3 * corners[3 * q],
+                       fields.direction.begin() + 3 * corners[3 * q] + 3);
+    }
+    for (int k = 0; k < 3; ++k) f.ends[k] = Tensor::from_vector(ends[k], Shape{n * T});
+    f.direction = Tensor::from_vector(direction, Shape{n * T, 3});
+    f.anisotropy = Tensor::from_vector(fields.anisotropy, Shape{n});
+  }
   std::vector<double> ea, en;
   for (int64_t i = b; i < n; ++i) {
     int64_t best = 0;
@@ -162,6 +224,29 @@ Frame make_frame(const std::vector<double>& p, const std::vector<double>& w, int
 
 Tensor column(const Tensor& x, int64_t c) { return slice(x, 1, c, c + 1); }
 
+// A soft maximum along dim 1: log sum exp(k x) / k (at least the maximum, at most
+// log(count) / k above it).
+Tensor soft_max(const Tensor& x, double k) {
+  const Tensor z = x * k, top = detached_max(z, 1);
+  return reshape(top + log(sum(exp(z - top), {1}, true)), {-1}) / k;
+}
+
+Tensor unit_rows(const Tensor& v) { return v / sqrt(sum(square(v), {1}, true) + 1e-12); }
+
+// The alignment loss (see recon/chart_remesh.h): per point, minus half the soft
+// maxima of +-(score x cos) over the edges from it of its candidate triangles to the
+// direction, the anisotropy-weighted mean over points.
+Tensor alignment_loss(const Tensor& xyz, const Tensor& score, const Frame& f) {
+  const int64_t n = f.anisotropy.size(0);
+  const Tensor a = index_select(xyz, 0, f.ends[0]);
+  auto cosines = [&](int k) {
+    return reshape(score * sum(unit_rows(index_select(xyz, 0, f.ends[k]) - a) * f.direction, {1}), {n, -1});
+  };
+  const Tensor d = concat({cosines(1), cosines(2)}, 1);
+  const Tensor per_point = (soft_max(d, kAlignSoftness) + soft_max(-d, kAlignSoftness)) * -0.5;
+  return sum(per_point * f.anisotropy) / (sum(f.anisotropy) + 1e-9);
+}
+
 // The method's losses on the lifted soft triangles (lengths in target edges):
 // area against the unit equilateral triangle's, angles against 60 degrees (through
 // | |cos| - 1/2 |), each weighted by the score; and the repulsion of interior points
@@ -174,12 +259,15 @@ Tensor chart_loss(const Tensor& points, const Tensor& weights, const Frame& f, c
   const Tensor area2 = reshape(column(shape, 0), {-1});
   const Tensor angle = sum(abs(abs(slice(shape, 1, 1, 4)) - 0.5), {1});
   const Tensor norm = sum(s) + 1e-9;
-  const Tensor area_loss = sum(s * square(area2 - kEquilateral2)) / norm;
+  // Relative to the local target, in the units of the unit triangle's (the plain
+  // squared difference where the target is uniform).
+  const Tensor area_loss = sum(s * square(area2 / f.target_area - 1.0)) * (kEquilateral2 * kEquilateral2) / norm;
   const Tensor angle_loss = sum(s * angle) / norm;
   Tensor total = area_loss + angle_loss;
+  if (chart.aligned()) total = total + kAlignWeight * alignment_loss(xyz, s, f);
   if (points.size(0) > b) {
     const Tensor interior = slice(points, 0, b, points.size(0));
-    const Tensor d = sum((interior - f.edge_a) * f.edge_normal, {1});
+    const Tensor d = sum((interior - f.edge_a) * f.edge_normal, {1}) / f.interior_edge;
     total = total + 10.0 * mean(exp(kRepulsionRange - clamp_max(d, kRepulsionRange)) - 1.0);
   }
   return total;
@@ -243,6 +331,14 @@ ChartRemeshResult remesh_chart(const ChartDomain& domain, const ChartRemeshOptio
   const int64_t b = static_cast<int64_t>(domain.boundary_uv.size() / 2);
   GEOGRAD_CHECK(b >= 3 && domain.boundary_xyz.size() == 3 * static_cast<size_t>(b),
                 "remesh_chart: the boundary has ", b, " samples; a chart needs 3");
+  const size_t m = domain.uv.size() / 2;
+  GEOGRAD_CHECK(domain.edge_scale.empty() || domain.edge_scale.size() == m, "remesh_chart: ", domain.edge_scale.size(),
+                " edge scales for ", m, " vertices");
+  for (double e : domain.edge_scale)
+    GEOGRAD_CHECK(e > 0 && std::isfinite(e), "remesh_chart: edge scale ", e, " is not positive");
+  GEOGRAD_CHECK(domain.direction.empty() || (domain.direction.size() == 3 * m && domain.anisotropy.size() == m),
+                "remesh_chart: ", domain.direction.size() / 3, " directions and ", domain.anisotropy.size(),
+                " anisotropies for ", m, " vertices");
   ChartDomain d = domain;  // in target edge lengths from here on
   for (auto* v : {&d.uv, &d.xyz, &d.boundary_uv, &d.boundary_xyz})
     for (double& x : *v) x /= L;

@@ -15,6 +15,8 @@
 #include "geograd/recon/chart_remesh.h"
 #include "geograd/recon/charts.h"
 #include "geograd/recon/constrained_triangulation.h"
+#include "geograd/recon/curvature.h"
+#include "geograd/recon/size_field.h"
 
 namespace geograd::recon {
 namespace {
@@ -70,6 +72,41 @@ void drop_unused_vertices(std::vector<double>& vertices, std::vector<int32_t>& f
   vertices = std::move(kept);
 }
 
+// The per-vertex fields the options ask for: edge scales (adaptive) and principal
+// directions with their anisotropy |k1 - k2| / (|k1| + |k2|) (aligned); empty when
+// not asked for.
+struct VertexFields {
+  std::vector<double> edge_scale, direction, anisotropy;
+};
+
+VertexFields vertex_fields(const io::TriangleSoup& mesh, const RemeshOptions& options,
+                           std::vector<std::string>& warnings) {
+  VertexFields out;
+  if (!options.adaptive && !options.align_curvature) return out;
+  const PrincipalCurvatures c = principal_curvatures(mesh);
+  if (!c.unfitted.empty())
+    warnings.push_back(std::to_string(c.unfitted.size()) + " of " + std::to_string(mesh.num_vertices()) +
+                       " vertices have too few neighbours for a curvature fit: they count as flat and without a "
+                       "direction");
+  if (options.adaptive) out.edge_scale = curvature_edge_scale(mesh, c);
+  if (options.align_curvature) {
+    out.direction = c.d1;
+    for (size_t v = 0; v < c.k1.size(); ++v) {
+      const double total = std::abs(c.k1[v]) + std::abs(c.k2[v]);
+      out.anisotropy.push_back(total > 0 ? std::abs(c.k1[v] - c.k2[v]) / total : 0.0);  // unfitted: all 0
+    }
+  }
+  return out;
+}
+
+// A chart's share of a per-vertex field with `width` values per vertex.
+std::vector<double> chart_field(const std::vector<double>& field, const Chart& chart, int width) {
+  std::vector<double> out;
+  if (field.empty()) return out;
+  for (int32_t v : chart.vertices) out.insert(out.end(), field.begin() + width * v, field.begin() + width * v + width);
+  return out;
+}
+
 }  // namespace
 
 RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& options, double target_edge) {
@@ -81,11 +118,17 @@ RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& optio
   out.stages.push_back({"charts", seconds_since(t)});
   GEOGRAD_CHECK(!charts.charts.empty(), mesh.source, ": remesh: no chart could be made (",
                 charts.failed.empty() ? std::string("no faces") : charts.failed.front().reason, ")");
-  for (const FailedChart& f : charts.failed)
+  for (const FailedChart& f : charts.failed) {
+    out.failed_charts.push_back({-1, static_cast<int64_t>(f.faces.size()), f.reason, "kept as they are"});
     out.warnings.push_back(std::to_string(f.faces.size()) + " faces kept as they are: " + f.reason);
+  }
 
   t = Clock::now();
-  const ChartBoundaries boundaries = sample_chart_boundaries(mesh, charts, target_edge);
+  const VertexFields fields = vertex_fields(mesh, options, out.warnings);
+  if (options.adaptive || options.align_curvature) out.stages.push_back({"curvature", seconds_since(t)});
+
+  t = Clock::now();
+  const ChartBoundaries boundaries = sample_chart_boundaries(mesh, charts, target_edge, fields.edge_scale);
   out.stages.push_back({"boundaries", seconds_since(t)});
 
   t = Clock::now();
@@ -104,6 +147,9 @@ RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& optio
     d.boundary_uv = boundaries.chart_uv[c];
     for (int32_t s : boundaries.chart_samples[c])
       d.boundary_xyz.insert(d.boundary_xyz.end(), boundaries.samples.begin() + 3 * s, boundaries.samples.begin() + 3 * s + 3);
+    d.edge_scale = chart_field(fields.edge_scale, chart, 1);
+    d.direction = chart_field(fields.direction, chart, 3);
+    d.anisotropy = chart_field(fields.anisotropy, chart, 1);
     ChartRemeshOptions o;
     o.target_edge = target_edge;
     o.steps = options.steps;
@@ -130,8 +176,10 @@ RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& optio
   out.stages.push_back({"optimisation", seconds_since(t)});
   int64_t exact = 0, constrained = 0;
   for (int64_t c = 0; c < n; ++c) {
-    if (!failures[c].empty())
-      out.warnings.push_back("chart " + std::to_string(c) + " filled without interior vertices: " + failures[c]);
+    if (failures[c].empty()) continue;
+    out.failed_charts.push_back({c, static_cast<int64_t>(charts.charts[c].faces.size()), failures[c],
+                                 "filled from its boundary samples"});
+    out.warnings.push_back("chart " + std::to_string(c) + " filled without interior vertices: " + failures[c]);
     exact += pieces[c].exact_fallback && !pieces[c].constrained_fallback;
     constrained += pieces[c].constrained_fallback;
   }

@@ -75,6 +75,9 @@ MeshComparison compare_meshes(const io::TriangleSoup& a, const io::TriangleSoup&
   r.precision = ba.within;
   r.recall = ab.within;
   r.fscore = r.precision + r.recall > 0 ? 2 * r.precision * r.recall / (r.precision + r.recall) : 0;
+  const PrincipalCurvatures curvatures = principal_curvatures(a);
+  r.alignment_a = curvature_alignment(a, a, curvatures);
+  r.alignment_b = curvature_alignment(b, a, curvatures);
   return r;
 }
 

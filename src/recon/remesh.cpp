@@ -75,12 +75,10 @@ RemeshResult remesh(const io::TriangleSoup& mesh, const RemeshOptions& options) 
                   mesh.num_vertices(), " vertices)");
   switch (options.method) {
     case RemeshMethod::Isotropic:
-      GEOGRAD_CHECK(!options.adaptive, mesh.source, ": remesh: the ", method,
-                    " method makes uniform edges; adaptive sizing needs another method");
+      GEOGRAD_CHECK(!options.adaptive && !options.align_curvature, mesh.source, ": remesh: the ", method,
+                    " method makes uniform edges in no direction; adaptive sizing and curvature alignment need dsr");
       return cgal::isotropic_remesh(mesh, with_steps(options, 5));
     case RemeshMethod::Dsr:
-      GEOGRAD_CHECK(!options.adaptive, mesh.source, ": remesh: adaptive sizing is not implemented for ", method,
-                    " yet");
       return dsr_remesh(mesh, with_steps(options, 300), target_edge_of(mesh, options));
   }
   GEOGRAD_CHECK(false, "remesh: method ", method, " has no implementation");

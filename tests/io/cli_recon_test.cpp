@@ -50,7 +50,8 @@ TEST_F(CliRecon, CompareJsonOfAMeshWithItselfHasTheDocumentedKeys) {
   const std::set<std::string> expected = {
       "chamfer_l1", "chamfer_l2",   "hausdorff", "normal_consistency", "fscore",         "threshold",
       "samples",    "vertices",     "faces",     "degenerate_faces",   "min_angle_deg",  "angles_30_90",
-      "radius_ratio", "manifold",   "boundary_loops", "components",    "genus",          "self_intersections"};
+      "radius_ratio", "manifold",   "boundary_loops", "components",    "genus",          "self_intersections",
+      "curvature_alignment", "alignment_angle_deg"};
   EXPECT_EQ(keys, expected);
   EXPECT_LT(j["chamfer_l1"].get<double>(), 1e-6);
   EXPECT_EQ(j["fscore"].get<double>(), 1.0);
@@ -59,6 +60,8 @@ TEST_F(CliRecon, CompareJsonOfAMeshWithItselfHasTheDocumentedKeys) {
   EXPECT_EQ(j["genus"]["b"], 1);
   EXPECT_EQ(j["manifold"]["a"], true);
   EXPECT_EQ(j["vertices"]["b"], 24 * 12);
+  EXPECT_EQ(j["curvature_alignment"]["a"], j["curvature_alignment"]["b"]);
+  EXPECT_GT(j["curvature_alignment"]["a"].get<double>(), 0.9);  // a (u, v) grid on a torus follows its directions
 }
 
 TEST_F(CliRecon, CompareTextShowsDistancesAndBothMeshes) {
@@ -123,6 +126,9 @@ TEST_F(CliRecon, ReconstructRefusesBadCommandLinesAndWritesNothing) {
       {"reconstruct " + in + " --out " + in, 2},
       {"reconstruct " + in + " --out " + quoted(dir.file("out.stl")), 2},
       {"reconstruct " + in + " --out " + out + " --method nope", 2},
+      {"reconstruct " + in + " --out " + out + " --method dsr --align sideways", 2},
+      {"reconstruct " + in + " --out " + out + " --adaptive", 1},  // isotropic is uniform: the library refuses
+      {"reconstruct " + in + " --out " + out + " --align curvature", 1},
       {"reconstruct " + in, 2},
   };
   const std::string before = read_bytes(input);
@@ -142,6 +148,32 @@ TEST_F(CliRecon, ReconstructOfAMeshWithoutAreaIsAnErrorAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_TRUE(contains(r.err, "flat.obj")) << r.err;
   EXPECT_EQ(files(), std::set<std::string>{"flat.obj"});
+}
+
+// A non-manifold fin no chart can take: dsr keeps it as it is and --json says which
+// part failed and why.
+TEST_F(CliRecon, ReconstructJsonListsTheChartsThatFailed) {
+  const std::string out = dir.file("out.ply");
+  const Outcome r = run("reconstruct " + quoted(kMeshData + "nonmanifold_edge.obj") + " --out " + quoted(out) +
+                        " --method dsr --target-edge 0.3 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["failed_charts"].size(), 1u) << r.out;
+  const nlohmann::json& f = j["failed_charts"][0];
+  EXPECT_EQ(f["chart"], -1);
+  EXPECT_EQ(f["faces"], 1);
+  EXPECT_TRUE(contains(f["reason"].get<std::string>(), "non-manifold")) << f;
+  EXPECT_EQ(f["outcome"], "kept as they are");
+  EXPECT_TRUE(contains(r.err, "kept as they are")) << r.err;
+
+  const Outcome clean = run("reconstruct " + quoted(kMeshData + "tetrahedron.obj") + " --out " + quoted(out) +
+                            " --method dsr --vertices 50 --adaptive --align curvature --json");
+  ASSERT_EQ(clean.exit_code, 0) << clean.err;
+  const nlohmann::json c = nlohmann::json::parse(clean.out);
+  EXPECT_TRUE(c["failed_charts"].empty());
+  EXPECT_TRUE(c["seconds"].contains("curvature"));
+  // Four vertices are too few for a jet fit: the sizes stay uniform, and it says so.
+  EXPECT_TRUE(contains(c["warnings"].dump(), "too few neighbours for a curvature fit")) << c["warnings"];
 }
 
 }  // namespace

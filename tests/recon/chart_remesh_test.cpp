@@ -102,6 +102,28 @@ TEST(ChartRemesh, CylinderChartLiesOnTheCylinder) {
   EXPECT_GT(share_in_30_90(angles_deg(r.xyz, r.faces)), 0.85);
 }
 
+// A size field halving the edge length from the right side to the left: the density
+// goes as 1 / scale^2, so the left half (mean scale 0.625) holds about twice the
+// interior vertices of the right (0.875); triangles still well shaped.
+TEST(ChartRemesh, EdgeScaleSetsTheLocalDensity) {
+  const auto flat = [](double u, double v) { return std::vector<double>{u, v, 0}; };
+  auto d = square(1.0, 4, 0.1, flat);
+  for (size_t i = 0; i < d.uv.size() / 2; ++i) d.edge_scale.push_back(1 - 0.5 * (1 - d.uv[2 * i]));  // 0.5 at u = 0
+  recon::ChartRemeshOptions o;
+  o.target_edge = 0.2, o.steps = 150;
+  const recon::ChartRemeshResult r = recon::remesh_chart(d, o);
+  EXPECT_EQ(recon::check_tiling(r.uv, 40, r.faces), "");
+  int64_t left = 0, right = 0;
+  for (size_t i = 40; i < r.uv.size() / 2; ++i) (r.uv[2 * i] < 0.5 ? left : right) += 1;
+  EXPECT_GT(left, 1.6 * right) << left << " " << right;
+  EXPECT_GT(share_in_30_90(angles_deg(r.xyz, r.faces)), 0.8);
+
+  d.edge_scale.pop_back();
+  EXPECT_THROW(recon::remesh_chart(d, o), Error);
+  d.edge_scale.push_back(0);
+  EXPECT_THROW(recon::remesh_chart(d, o), Error);
+}
+
 TEST(ChartRemesh, CheckTilingFindsHolesFlipsAndMissingEdges) {
   const std::vector<double> uv{0, 0, 1, 0, 1, 1, 0, 1, 0.5, 0.5};
   EXPECT_EQ(recon::check_tiling(uv, 4, {0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4}), "");

@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "geograd/core/error.h"
 #include "geograd/recon/mesh_compare.h"
+#include "geograd/recon/size_field.h"
 #include "recon/test_meshes.h"
 
 namespace {
@@ -30,10 +32,13 @@ RemeshOptions budget(int64_t n, recon::RemeshMethod method = recon::RemeshMethod
   return o;
 }
 
-// The checks every real mesh must pass at a budget of n vertices.
-void expect_good_remesh(const std::string& file, const RemeshOptions& options, double hausdorff = 0.01) {
+// The checks every real mesh must pass at a budget of n vertices; returns the result.
+RemeshResult expect_good_remesh(const std::string& file, const RemeshOptions& options, double hausdorff = 0.01) {
   SCOPED_TRACE(file);
-  if (!std::filesystem::exists(kLibigl + file)) GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA;
+  if (!std::filesystem::exists(kLibigl + file)) {
+    [] { GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA; }();  // GTEST_SKIP returns void
+    return {};
+  }
   const io::TriangleSoup input = io::read_mesh(kLibigl + file);
   const RemeshResult r = recon::remesh(input, options);
   const int64_t n = options.target_vertices;
@@ -51,8 +56,11 @@ void expect_good_remesh(const std::string& file, const RemeshOptions& options, d
   EXPECT_LT(c.hausdorff, hausdorff * recon::bbox_diagonal(input));
   EXPECT_GT(c.b.angles_30_90, c.a.angles_30_90);
   EXPECT_GT(c.normal_consistency, 0.95);
-  ASSERT_EQ(r.stages.size(), 4u);
-  EXPECT_EQ(r.stages[2].name, options.method == recon::RemeshMethod::Dsr ? "optimisation" : "remesh");
+  const bool curvature = options.adaptive || options.align_curvature;
+  EXPECT_EQ(r.stages.size(), curvature ? 5u : 4u);
+  if (r.stages.size() == (curvature ? 5u : 4u))
+    EXPECT_EQ(r.stages[curvature ? 3 : 2].name, options.method == recon::RemeshMethod::Dsr ? "optimisation" : "remesh");
+  return r;
 }
 
 // fandisk (7229 vertices of CAD tessellation, already 99.2% of its angles in [30, 90]) at a
@@ -75,6 +83,62 @@ TEST(Remesh, DsrKeepsTheBunnysShapeAtTheVertexBudget) {
 // samples, folded onto each other (dsr now drops such pairs and says so).
 TEST(Remesh, DsrKeepsCheburashkaManifoldWhereChartsFoldAnEar) {
   expect_good_remesh("cheburashka.off", budget(2000, recon::RemeshMethod::Dsr), 0.03);
+}
+
+// The mean length of the edges at the output vertices nearest to input vertices of
+// the lowest quarter of `scale`, over that at those of the highest quarter.
+double short_over_long_edges(const RemeshResult& r, const io::TriangleSoup& input, const std::vector<double>& scale) {
+  std::vector<double> sorted = scale;
+  std::sort(sorted.begin(), sorted.end());
+  const double q1 = sorted[sorted.size() / 4], q3 = sorted[3 * sorted.size() / 4];
+  std::vector<double> length(static_cast<size_t>(r.num_vertices()), 0.0), count(length.size(), 0.0);
+  for (size_t f = 0; f < r.faces.size(); f += 3)
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = r.faces[f + k], b = r.faces[f + (k + 1) % 3];
+      double d = 0;
+      for (int c = 0; c < 3; ++c) d += std::pow(r.vertices[3 * a + c] - r.vertices[3 * b + c], 2);
+      for (int32_t v : {a, b}) length[v] += std::sqrt(d), count[v] += 1;
+    }
+  double low = 0, n_low = 0, high = 0, n_high = 0;
+  for (int64_t v = 0; v < r.num_vertices(); ++v) {
+    int64_t nearest = 0;
+    double best = INFINITY;
+    for (int64_t u = 0; u < input.num_vertices(); ++u) {
+      double d = 0;
+      for (int c = 0; c < 3; ++c) d += std::pow(r.vertices[3 * v + c] - input.vertices[3 * u + c], 2);
+      if (d < best) best = d, nearest = u;
+    }
+    if (scale[nearest] <= q1) low += length[v] / count[v], ++n_low;
+    if (scale[nearest] >= q3) high += length[v] / count[v], ++n_high;
+  }
+  return (low / n_low) / (high / n_high);
+}
+
+// dsr's two curvature options on the bunny at 2,000 vertices (100 steps per chart):
+// --adaptive shortens the edges where the size field asks for it (the uniform
+// remesh does not) and still meets the budget; --align curvature turns edges
+// towards the principal directions (measured: 16.6 -> 14.0 degrees; isotropic
+// remeshing 15 on this input).
+TEST(Remesh, DsrAdaptiveFollowsTheSizeFieldAndAlignedTheDirections) {
+  if (!std::filesystem::exists(kLibigl + "bunny.off")) GTEST_SKIP() << "shared data not found";
+  const io::TriangleSoup input = io::read_mesh(kLibigl + "bunny.off");
+  const std::vector<double> scale = recon::curvature_edge_scale(input, recon::principal_curvatures(input));
+  RemeshOptions o = budget(2000, recon::RemeshMethod::Dsr);
+  o.steps = 100;
+  const RemeshResult uniform = recon::remesh(input, o);
+  o.adaptive = true;
+  const RemeshResult adaptive = expect_good_remesh("bunny.off", o, 0.015);
+  EXPECT_GT(short_over_long_edges(uniform, input, scale), 0.9);
+  EXPECT_LT(short_over_long_edges(adaptive, input, scale), 0.75);
+
+  o.adaptive = false, o.align_curvature = true;
+  const RemeshResult aligned = recon::remesh(input, o);
+  recon::CompareOptions co;
+  co.samples = 1000;
+  const double uniform_angle = recon::compare_meshes(input, result_mesh(uniform), co).alignment_b.angle_deg;
+  const double aligned_angle = recon::compare_meshes(input, result_mesh(aligned), co).alignment_b.angle_deg;
+  EXPECT_LT(aligned_angle, uniform_angle - 1.5);
+  EXPECT_TRUE(recon::mesh_quality(result_mesh(aligned)).manifold());
 }
 
 TEST(Remesh, TargetEdgeSetsTheEdgeLength) {
@@ -133,7 +197,10 @@ TEST(Remesh, BadOptionsAndMeshesWithoutAreaAreErrors) {
   EXPECT_THROW(recon::remesh(m, steps), Error);
   RemeshOptions adaptive;
   adaptive.adaptive = true;
-  EXPECT_THROW(recon::remesh(m, adaptive), Error);
+  EXPECT_THROW(recon::remesh(m, adaptive), Error);  // isotropic is uniform
+  RemeshOptions aligned;
+  aligned.align_curvature = true;
+  EXPECT_THROW(recon::remesh(m, aligned), Error);
   EXPECT_THROW(recon::remesh(soup({0, 0, 0, 1, 0, 0, 2, 0, 0}, {0, 1, 2}, "line"), {}), Error);
 }
 

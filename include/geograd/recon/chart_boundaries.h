@@ -28,7 +28,11 @@ struct ChartBoundaries {
   std::vector<std::vector<double>> chart_uv;
 };
 
-// target_edge > 0. A closed curve gets at least three samples.
-ChartBoundaries sample_chart_boundaries(const io::TriangleSoup& mesh, const Charts& charts, double target_edge);
+// target_edge > 0. A closed curve gets at least three samples. edge_scale, when
+// given (one factor > 0 per input vertex, recon/size_field.h), makes the spacing
+// target_edge times the scale along the curve: lengths are measured in units of the
+// local edge length, each curve edge divided by the mean scale of its ends.
+ChartBoundaries sample_chart_boundaries(const io::TriangleSoup& mesh, const Charts& charts, double target_edge,
+                                        const std::vector<double>& edge_scale = {});
 
 }  // namespace geograd::recon

@@ -13,7 +13,16 @@
 // Units: the work is done with lengths divided by the target edge length, so the
 // method's constants become: sharpness 10 per edge length (the authors' 1000 at
 // their spacing of ~0.01), boundary-repulsion range 0.8 edge lengths, Adam's
-// learning rate 0.01 edge lengths per step.
+// learning rate 0.01 edge lengths per step. With a size field (ChartDomain::
+// edge_scale) the interior is seeded at the local edge length, each triangle's
+// area is measured against the local target, and the repulsion range follows it.
+//
+// Curvature alignment (ChartDomain::direction): for each point, over the edges from
+// it of its candidate triangles (unit 3-D vectors, weighted by the scores), a soft
+// maximum of their dot products with the direction and one of their negatives,
+// both raised: one edge along the direction each way, as the method's loss does;
+// weighted by the anisotropy, since where the principal curvatures are nearly
+// equal the direction is noise.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -32,6 +41,12 @@ struct ChartDomain {
   std::vector<int32_t> faces;        // f x 3, counter-clockwise in UV
   std::vector<double> boundary_uv;   // b x 2
   std::vector<double> boundary_xyz;  // b x 3
+  // Optional per-vertex fields of the chart's mesh (m entries per vertex, or empty):
+  std::vector<double> edge_scale;  // m: the local edge length over target_edge (recon/size_field.h); empty: 1
+  // m x 3: the principal direction (recon/curvature.h's d1) the triangles' edges are
+  // pulled towards (the method's curvature alignment); empty: no alignment.
+  std::vector<double> direction;
+  std::vector<double> anisotropy;  // m: how much the direction means there, in [0, 1]; with direction
 };
 
 struct ChartRemeshOptions {

@@ -17,10 +17,13 @@
 //   precision           share of B's samples within `threshold` of A
 //   recall              share of A's samples within `threshold` of B
 //   fscore              2 P R / (P + R) (0 when both are 0)
-// threshold defaults to 1% of the diagonal of A's bounding box.
+// threshold defaults to 1% of the diagonal of A's bounding box. And how well each
+// mesh's edges follow A's principal curvature directions
+// (recon/curvature_alignment.h; A's curvatures by jet fitting).
 #include <cstdint>
 
 #include "geograd/io/mesh_io.h"
+#include "geograd/recon/curvature_alignment.h"
 #include "geograd/recon/mesh_quality.h"
 
 namespace geograd::recon {
@@ -42,6 +45,7 @@ struct MeshComparison {
   double threshold = 0;  // the one used
   int64_t samples = 0;   // per surface
   MeshQuality a, b;
+  CurvatureAlignment alignment_a, alignment_b;  // each against A's directions
 };
 
 // Errors (naming the mesh's source): a mesh without a face of non-zero area,

@@ -8,7 +8,13 @@
 // (recon/chart_remesh.h; charts in parallel, one thread each) and the charts are
 // stitched along the shared samples. Faces no chart took are kept as they are (a
 // warning says how many and why); a chart the optimisation cannot tile is filled
-// from its boundary samples alone (a warning names it).
+// from its boundary samples alone (a warning names it); both are listed in
+// RemeshResult::failed_charts. `adaptive` makes the edge length follow curvature
+// (recon/size_field.h: boundaries sampled, interiors seeded and triangle areas
+// aimed at the local length, the vertex count kept); `align_curvature` adds the
+// method's alignment loss towards the principal directions (recon/chart_remesh.h;
+// measured by recon/curvature_alignment.h). Both fit principal curvatures
+// (recon/curvature.h) first, the stage "curvature".
 //
 // RemeshMethod::Isotropic is the baseline: CGAL's isotropic remeshing
 // (Polygon_mesh_processing::isotropic_remeshing: split edges longer than 4/3 of
@@ -53,7 +59,8 @@ struct RemeshOptions {
   RemeshMethod method = RemeshMethod::Isotropic;
   double target_edge = 0;       // > 0: this edge length
   int64_t target_vertices = 0;  // > 0: about this many vertices (not with target_edge)
-  bool adaptive = false;        // edge length following curvature (not Isotropic: it is uniform)
+  bool adaptive = false;        // edge length following curvature (recon/size_field.h; Dsr only)
+  bool align_curvature = false; // edges pulled along the principal curvature directions (Dsr only)
   uint64_t seed = 0;            // for methods that draw random numbers (Isotropic draws none)
   int steps = 0;                // 0: the method's default. Isotropic: rounds of split / collapse / flip /
                                 // relax (5); Dsr: Adam steps per chart (300)
@@ -67,10 +74,19 @@ struct RemeshStage {
   double seconds = 0;
 };
 
+// A part of the input a method could not remesh, and what became of it.
+struct RemeshFailure {
+  int64_t chart = -1;   // its chart, or -1 for faces no chart could take
+  int64_t faces = 0;    // input faces in it
+  std::string reason;
+  std::string outcome;  // e.g. "kept as they are", "filled from its boundary samples"
+};
+
 struct RemeshResult {
   std::vector<double> vertices;       // V x 3
   std::vector<int32_t> faces;         // F x 3
-  std::vector<std::string> warnings;  // what was repaired in the input
+  std::vector<std::string> warnings;  // what was repaired in the input, and each failed chart
+  std::vector<RemeshFailure> failed_charts;
   std::vector<RemeshStage> stages;    // in order
   double target_edge = 0;             // the edge length the last pass aimed at
   int passes = 0;                     // remeshing passes (more than 1 when correcting towards target_vertices)
