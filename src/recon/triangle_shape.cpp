@@ -30,14 +30,13 @@ Vec<T> cross(const Vec<T>& a, const Vec<T>& b) {
 // added to gx, gy.
 template <class T>
 T cosine(const Vec<T>& x, const Vec<T>& y, T g, Vec<T>* gx, Vec<T>* gy) {
-  const T nx = std::sqrt(dot(x, x)), ny = std::sqrt(dot(y, y));
-  if (nx == T(0) || ny == T(0)) return T(0);
-  const T c = dot(x, y) / (nx * ny);
-  if (gx)
-    for (int k = 0; k < 3; ++k) {
-      (*gx)[k] += g * (y[k] / (nx * ny) - c * x[k] / (nx * nx));
-      (*gy)[k] += g * (x[k] / (nx * ny) - c * y[k] / (ny * ny));
-    }
+  const T xx = dot(x, x), yy = dot(y, y);
+  if (xx == T(0) || yy == T(0)) return T(0);
+  const T inv = T(1) / std::sqrt(xx * yy), c = dot(x, y) * inv;
+  if (gx) {
+    const T gi = g * inv, gcx = g * c / xx, gcy = g * c / yy;
+    for (int k = 0; k < 3; ++k) (*gx)[k] += gi * y[k] - gcx * x[k], (*gy)[k] += gi * x[k] - gcy * y[k];
+  }
   return c;
 }
 
