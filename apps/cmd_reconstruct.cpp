@@ -100,6 +100,8 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
               print_json({{"file", opt->input},
                           {"out", opt->out},
                           {"method", recon::remesh_method_name(opt->remesh.method)},
+                          {"input_vertices", input.num_vertices()},
+                          {"input_faces", input.num_faces()},
                           {"vertices", r.num_vertices()},
                           {"faces", r.num_faces()},
                           {"target_edge", r.target_edge},

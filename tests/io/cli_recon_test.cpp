@@ -91,6 +91,7 @@ TEST_F(CliRecon, ReconstructWritesAMeshNearTheBudget) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["vertices"].get<double>(), 2000, 200);
   EXPECT_EQ(j["method"], "isotropic");
+  EXPECT_EQ(j["input_faces"], 14454);  // fandisk.off
   EXPECT_EQ(j["manifold"], true);
   EXPECT_GT(j["min_angle_deg"].get<double>(), 10);
   for (const char* stage : {"repair", "sharp_edges", "remesh", "write", "total"})
