@@ -88,6 +88,11 @@ find_path(FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)
 find_path(LZ4_INCLUDE_DIR lz4.h REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)
 target_link_libraries(geograd_core PRIVATE ${LZ4_LIBRARY})
+# liblzf (liblzf-dev) decompresses PCD's binary_compressed data (src/io/point_io_pcd.cpp only).
+find_path(LZF_INCLUDE_DIR lzf.h PATH_SUFFIXES liblzf REQUIRED)
+find_library(LZF_LIBRARY lzf REQUIRED)
+target_link_libraries(geograd_core PRIVATE ${LZF_LIBRARY})
+set_property(SOURCE src/io/point_io_pcd.cpp APPEND PROPERTY INCLUDE_DIRECTORIES ${LZF_INCLUDE_DIR})
 foreach(dir IN ITEMS ${FLANN_INCLUDE_DIR} ${LZ4_INCLUDE_DIR})
   if(NOT dir IN_LIST CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES)  # -I/usr/include breaks #include_next
     set_property(SOURCE src/points/knn_kdtree.cpp APPEND PROPERTY INCLUDE_DIRECTORIES ${dir})

@@ -3,7 +3,7 @@
 # $FUZZ_BUILD_DIR) and runs them on their seed corpus.
 #   bash scripts/fuzz.sh TARGET SECONDS [libFuzzer flags]   one harness
 #   bash scripts/fuzz.sh all SECONDS [libFuzzer flags]      each in turn, SECONDS each
-# TARGET: obj off ply stl xyz labels safetensors checkpoint. E.g. 10^6 executions:
+# TARGET: obj off ply stl xyz pcd labels safetensors checkpoint. E.g. 10^6 executions:
 #   bash scripts/fuzz.sh ply 3600 -runs=1000000
 # Seeds are read from fuzz/corpus/TARGET and never written; inputs that find new
 # code go to build-fuzz/corpus/TARGET (kept for the next run), and a crashing,
@@ -13,7 +13,7 @@ set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
-targets=(obj off ply stl xyz labels safetensors checkpoint)
+targets=(obj off ply stl xyz pcd labels safetensors checkpoint)
 usage() { echo "usage: bash scripts/fuzz.sh {all|${targets[*]// /|}} SECONDS [libFuzzer flags]" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 what="$1" seconds="$2"

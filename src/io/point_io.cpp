@@ -14,10 +14,27 @@ namespace {
 
 bool is_text_cloud(const std::string& ext) { return ext == ".xyz" || ext == ".txt" || ext == ".pts"; }
 
+
 Tensor to_points(const std::vector<double>& v) {
   Tensor t = Tensor::empty(Shape{static_cast<int64_t>(v.size() / 3), 3});
   std::transform(v.begin(), v.end(), t.data<float>(), [](double x) { return static_cast<float>(x); });
   return t;
+}
+
+PointCloud from_pcd(const detail::PcdCloud& p, const std::string& name) {
+  if (p.xyz.empty())
+    detail::fail(name, "has no point with finite coordinates (", p.skipped, " skipped, WIDTH ", p.width, " HEIGHT ",
+                 p.height, ")");
+  PointCloud c;
+  c.source = name;
+  c.xyz = to_points(p.xyz);
+  if (!p.normals.empty()) c.normals = to_points(p.normals);
+  if (!p.colors.empty()) c.colors = to_points(p.colors);
+  if (p.skipped > 0)
+    c.warnings.push_back(name + ": skipped " + std::to_string(p.skipped) + " of " + std::to_string(p.skipped + c.xyz.size(0)) +
+                         " points with a NaN or infinite coordinate" +
+                         (p.height > 1 ? " (an organized " + std::to_string(p.width) + " x " + std::to_string(p.height) + " cloud)" : ""));
+  return c;
 }
 
 PointCloud from_mesh(TriangleSoup soup) {
@@ -31,7 +48,7 @@ PointCloud from_mesh(TriangleSoup soup) {
 }  // namespace
 
 bool is_point_cloud_file(const std::string& path) {
-  return is_text_cloud(lower_extension(path)) || is_mesh_file(path);
+  return is_text_cloud(lower_extension(path)) || lower_extension(path) == ".pcd" || is_mesh_file(path);
 }
 
 PointCloud parse_point_cloud(std::string_view bytes, const std::string& name) {
@@ -48,6 +65,7 @@ PointCloud parse_point_cloud(std::string_view bytes, const std::string& name) {
     if (!normals.empty()) c.normals = to_points(normals);
     return c;
   }
+  if (ext == ".pcd") return from_pcd(detail::parse_pcd(bytes, name), name);
   if (is_text_cloud(ext)) {
     const detail::TextCloud t = detail::parse_xyz(bytes, name);
     PointCloud c;
@@ -57,7 +75,7 @@ PointCloud parse_point_cloud(std::string_view bytes, const std::string& name) {
     return c;
   }
   if (is_mesh_file(name)) return from_mesh(triangulate(parse_polygons(bytes, name), PolygonPolicy::FanTriangulate));
-  detail::fail(name, "unknown point-cloud format '", ext, "' (expected .ply, .xyz, .txt, .pts, .obj, .off or .stl)");
+  detail::fail(name, "unknown point-cloud format '", ext, "' (expected .ply, .pcd, .xyz, .txt, .pts, .obj, .off or .stl)");
 }
 
 PointCloud read_point_cloud(const std::string& path) { return parse_point_cloud(detail::read_file_bytes(path), path); }

@@ -7,16 +7,16 @@
 #include <gtest/gtest.h>
 
 #include "io/io_test_util.h"
+#include "io/point_fixtures.h"
 
 namespace geograd::io {
 namespace {
 
 using testing::expect_io_error;
 
-std::string fixture(const std::string& name) { return std::string(GEOGRAD_TEST_DATA) + "/points/" + name; }
-
-const std::vector<float> kXyz = {0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0, 3, 0.5f, 0.25f, -1.5f};
-const std::vector<float> kNormals = {0, 0, 1, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, 0, -1};
+std::string fixture(const std::string& name) { return testing::point_fixture(name); }
+const std::vector<float>& kXyz = testing::kFixtureXyz;
+const std::vector<float>& kNormals = testing::kFixtureNormals;
 
 void expect_fixture_cloud(const PointCloud& c, bool normals) {
   EXPECT_FALSE(c.is_mesh());

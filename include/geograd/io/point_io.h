@@ -6,12 +6,17 @@
 //            whitespace and/or commas (ModelNet40 normal_resampled rows are
 //            "x,y,z,nx,ny,nz"); blank lines and '#' comments skipped; every row
 //            needs the column count of the first.
+//   PCD:     v0.7, DATA ascii, binary or binary_compressed (LZF): fields x y z and,
+//            when present, normal_x normal_y normal_z and rgb / rgba; other fields
+//            skipped. Points with a NaN or infinite coordinate (an organized
+//            cloud's missing returns) are skipped, and a warning says how many.
 //   OBJ/OFF/STL (and PLY with faces): read as a mesh (polygons fan-triangulated);
 //            the caller decides how to sample it (points/surface_sample.h).
 // Every problem is an IoError naming the file and, for text, the line.
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "geograd/io/mesh_io.h"
 #include "geograd/tensor/tensor.h"
@@ -22,11 +27,13 @@ struct PointCloud {
   std::string source;
   Tensor xyz;         // (N, 3) float32; for a mesh file: its vertices
   Tensor normals;     // (N, 3) float32, or undefined when the file has none
+  Tensor colors;      // (N, 3) float32 in [0, 1] (PCD rgb), or undefined
   TriangleSoup mesh;  // a mesh file's triangles; empty for a point cloud
+  std::vector<std::string> warnings;  // what reading skipped (a mesh's repairs are in mesh.warnings)
   bool is_mesh() const { return !mesh.faces.empty(); }
 };
 
-// True for .ply .xyz .txt .pts and the mesh extensions (.obj .off .stl), any case.
+// True for .ply .pcd .xyz .txt .pts and the mesh extensions (.obj .off .stl), any case.
 bool is_point_cloud_file(const std::string& path);
 
 PointCloud read_point_cloud(const std::string& path);

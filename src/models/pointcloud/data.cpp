@@ -149,7 +149,8 @@ PointExample load_cloud(const io::PointCloud& cloud, const std::string& path, co
     ex.normals.assign(q, q + 3 * static_cast<int64_t>(o.num_points));
   }
   if (o.keep_original) ex.original_xyz = ex.xyz;
-  ex.warnings = scale_warnings(ex.xyz, path);
+  ex.warnings = cloud.warnings;
+  for (std::string& w : scale_warnings(ex.xyz, path)) ex.warnings.push_back(std::move(w));
   points::fit_unit_sphere(ex.xyz, path);
   return ex;
 }

@@ -59,7 +59,7 @@ CloudSegmentation segment_file(PointModel& model, const std::string& path) {
 }
 
 std::vector<std::string> collect_point_files(const std::vector<std::string>& inputs) {
-  return collect_files(inputs, io::is_point_cloud_file, "point-cloud or mesh files (.ply .xyz .txt .pts .obj .off .stl)");
+  return collect_files(inputs, io::is_point_cloud_file, "point-cloud or mesh files (.ply .pcd .xyz .txt .pts .obj .off .stl)");
 }
 
 }  // namespace geograd::models::pointcloud
