@@ -17,6 +17,7 @@
 #include "geograd/recon/constrained_triangulation.h"
 #include "geograd/recon/curvature.h"
 #include "geograd/recon/size_field.h"
+#include "unused_vertices.h"
 
 namespace geograd::recon {
 namespace {
@@ -55,21 +56,6 @@ int64_t drop_folded_pairs(std::vector<int32_t>& faces) {
     if (!drop[f]) kept.insert(kept.end(), faces.begin() + 3 * f, faces.begin() + 3 * f + 3);
   faces = std::move(kept);
   return dropped;
-}
-
-// Vertices no face uses (interior samples a triangulation left out, middle samples
-// of dropped folds) removed, the faces renumbered.
-void drop_unused_vertices(std::vector<double>& vertices, std::vector<int32_t>& faces) {
-  std::vector<int32_t> id(vertices.size() / 3, -1);
-  for (int32_t v : faces) id[v] = 0;
-  std::vector<double> kept;
-  for (size_t v = 0; v < id.size(); ++v)
-    if (id[v] == 0) {
-      id[v] = static_cast<int32_t>(kept.size() / 3);
-      kept.insert(kept.end(), vertices.begin() + 3 * v, vertices.begin() + 3 * v + 3);
-    }
-  for (int32_t& v : faces) v = id[v];
-  vertices = std::move(kept);
 }
 
 // The per-vertex fields the options ask for: edge scales (adaptive) and principal

@@ -29,6 +29,20 @@ inline double edge_for_vertices(double area, int64_t vertices) {
   return std::sqrt(2 * area / (std::sqrt(3.0) * static_cast<double>(vertices)));
 }
 
+// Point-cloud preparation and surfaces (recon/point_surface.h), points N x 3 and
+// normals N x 3 as flat arrays. Each preparation step works in place and returns
+// how many points it removed.
+int64_t remove_outliers(std::vector<double>& xyz, std::vector<double>& normals, double percent);
+int64_t grid_simplify(std::vector<double>& xyz, std::vector<double>& normals, double cell);
+// Estimates normals (replacing `normals`) and orients them; drops the unoriented.
+int64_t estimate_oriented_normals(std::vector<double>& xyz, std::vector<double>& normals, int neighbours);
+double average_spacing(const std::vector<double>& xyz, int neighbours);
+// false when the method found no surface.
+bool poisson_surface(const std::vector<double>& xyz, const std::vector<double>& normals, double spacing,
+                     std::vector<double>& vertices, std::vector<int32_t>& faces);
+bool advancing_front_surface(const std::vector<double>& xyz, std::vector<double>& vertices,
+                             std::vector<int32_t>& faces);
+
 // recon::remesh with RemeshMethod::Isotropic (options already checked).
 RemeshResult isotropic_remesh(const io::TriangleSoup& mesh, const RemeshOptions& options);
 

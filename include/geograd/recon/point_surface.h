@@ -1,0 +1,65 @@
+#pragma once
+// Surfaces from point clouds (scans): the cloud is cleaned and given oriented
+// normals, then a classical surface reconstruction with CGAL makes a mesh.
+//
+// Preparation, in order (each stage timed, each removal counted):
+//   1. outliers: CGAL remove_outliers, the `outlier_percent` % of points whose mean
+//      distance to their 24 nearest neighbours is largest (0: none removed);
+//   2. simplification: CGAL grid_simplify_point_set, one point per occupied cell of
+//      side `grid_cell` (0: off);
+//   3. normals: `Keep` the file's (refused when it has none) or `Estimate` them by
+//      jet fitting over `normal_neighbours` neighbours (CGAL jet_estimate_normals)
+//      and orient them along a minimum spanning tree (CGAL mst_orient_normals); the
+//      points it cannot orient are dropped and counted.
+// Surfaces:
+//   Poisson          CGAL's Poisson reconstruction (Kazhdan et al. 2006) meshed by the
+//                    Delaunay refinement of its implicit function at the cloud's
+//                    average spacing (6 neighbours); watertight, smooths noise, needs
+//                    consistently oriented normals
+//   AdvancingFront   CGAL's advancing-front reconstruction (Cohen-Steiner and Da 2004):
+//                    interpolates the points themselves (no normals needed), keeps
+//                    detail and noise, leaves holes where sampling is sparse
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geograd/recon/remesh.h"
+
+namespace geograd::recon {
+
+enum class SurfaceMethod { Poisson, AdvancingFront };
+enum class NormalPolicy { Estimate, Keep };
+
+// Every method by its command-line name ("poisson", "afront"): the one list the CLI reads.
+const std::vector<std::pair<std::string, SurfaceMethod>>& surface_methods();
+const std::string& surface_method_name(SurfaceMethod method);
+
+struct PointSurfaceOptions {
+  SurfaceMethod method = SurfaceMethod::Poisson;
+  NormalPolicy normals = NormalPolicy::Estimate;
+  double outlier_percent = 0;  // in [0, 50)
+  double grid_cell = 0;        // >= 0; 0: no simplification
+  int normal_neighbours = 18;  // in [6, 1000]
+};
+
+struct PointSurfaceResult {
+  std::vector<double> vertices;       // V x 3
+  std::vector<int32_t> faces;         // F x 3
+  int64_t input_points = 0, outliers = 0, simplified = 0, unoriented = 0;  // removed at each stage
+  int64_t used_points = 0;            // what the surface was made from
+  double spacing = 0;                 // mean distance to the 6 nearest neighbours, after preparation
+  std::vector<RemeshStage> stages;    // "outliers", "simplify", "normals", "surface"
+  std::vector<std::string> warnings;
+
+  int64_t num_vertices() const { return static_cast<int64_t>(vertices.size() / 3); }
+  int64_t num_faces() const { return static_cast<int64_t>(faces.size() / 3); }
+};
+
+// xyz: N x 3; normals: N x 3 or empty. Errors (geograd::Error naming `source`):
+// options out of range, non-finite coordinates, fewer than 10 points (before or
+// after preparation), Keep without normals, a reconstruction that gives no surface.
+PointSurfaceResult reconstruct_from_points(const std::vector<double>& xyz, const std::vector<double>& normals,
+                                           const PointSurfaceOptions& options, const std::string& source);
+
+}  // namespace geograd::recon
