@@ -16,6 +16,7 @@
 #include "geograd/recon/charts.h"
 #include "geograd/recon/constrained_triangulation.h"
 #include "geograd/recon/curvature.h"
+#include "geograd/recon/mesh_relax.h"
 #include "geograd/recon/size_field.h"
 #include "unused_vertices.h"
 
@@ -200,8 +201,18 @@ RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& optio
   if (folds > 0)
     out.warnings.push_back(std::to_string(folds) + " pair(s) of charts filled the same boundary ear folded onto each "
                            "other; both triangles dropped");
-  drop_unused_vertices(out.vertices, out.faces);
   out.stages.push_back({"stitching", seconds_since(t)});
+
+  // The clean-up pass (recon/mesh_relax.h): the charts' seams, corners and narrow
+  // strips are where dsr's own triangles are worst, and only a pass over the
+  // stitched mesh can move the shared boundary samples.
+  t = Clock::now();
+  MeshRelaxOptions relax;
+  relax.target_edge = target_edge;
+  relax.min_vertices = options.target_vertices;  // collapses towards the budget, not below it
+  relax_mesh(out.vertices, out.faces, mesh, relax);
+  drop_unused_vertices(out.vertices, out.faces);
+  out.stages.push_back({"relax", seconds_since(t)});
   return out;
 }
 

@@ -32,8 +32,11 @@ RemeshOptions budget(int64_t n, recon::RemeshMethod method = recon::RemeshMethod
   return o;
 }
 
-// The checks every real mesh must pass at a budget of n vertices; returns the result.
-RemeshResult expect_good_remesh(const std::string& file, const RemeshOptions& options, double hausdorff = 0.01) {
+// The checks every real mesh must pass at a budget of n vertices (within
+// `budget_share` of it), with more than `good_angles` of its angles in [30, 90]
+// (and more than the input); returns the result.
+RemeshResult expect_good_remesh(const std::string& file, const RemeshOptions& options, double hausdorff = 0.01,
+                                double good_angles = 0, double budget_share = 0.1) {
   SCOPED_TRACE(file);
   if (!std::filesystem::exists(kLibigl + file)) {
     [] { GTEST_SKIP() << "shared data not found under " << GEOGRAD_SHARED_DATA; }();  // GTEST_SKIP returns void
@@ -52,14 +55,16 @@ RemeshResult expect_good_remesh(const std::string& file, const RemeshOptions& op
   EXPECT_EQ(c.b.genus, c.a.genus);
   EXPECT_EQ(c.b.degenerate_faces, 0);
   EXPECT_EQ(c.b.self_intersections, 0);
-  EXPECT_NEAR(static_cast<double>(r.num_vertices()), static_cast<double>(n), 0.1 * n) << r.passes << " passes";
+  EXPECT_NEAR(static_cast<double>(r.num_vertices()), static_cast<double>(n), budget_share * n) << r.passes << " passes";
   EXPECT_LT(c.hausdorff, hausdorff * recon::bbox_diagonal(input));
   EXPECT_GT(c.b.angles_30_90, c.a.angles_30_90);
+  EXPECT_GT(c.b.angles_30_90, good_angles);
   EXPECT_GT(c.normal_consistency, 0.95);
+  const bool dsr = options.method == recon::RemeshMethod::Dsr;
   const bool curvature = options.adaptive || options.align_curvature;
-  EXPECT_EQ(r.stages.size(), curvature ? 5u : 4u);
-  if (r.stages.size() == (curvature ? 5u : 4u))
-    EXPECT_EQ(r.stages[curvature ? 3 : 2].name, options.method == recon::RemeshMethod::Dsr ? "optimisation" : "remesh");
+  const size_t stages = (dsr ? 5u : 4u) + (curvature ? 1u : 0u);
+  EXPECT_EQ(r.stages.size(), stages);
+  if (r.stages.size() == stages) EXPECT_EQ(r.stages[curvature ? 3 : 2].name, dsr ? "optimisation" : "remesh");
   return r;
 }
 
@@ -71,18 +76,21 @@ TEST(Remesh, BunnyKeepsItsShapeAtTheVertexBudget) { expect_good_remesh("bunny.of
 
 // The differentiable remesher, shortened to 100 steps per chart: the same checks
 // (the sampled Hausdorff bound a little looser: its boundaries are resampled
-// polylines of the input's chart cuts, not projected).
+// polylines of the input's chart cuts, not projected), and since its clean-up pass
+// (recon/mesh_relax.h) within 3% of the budget and 98% of the angles in [30, 90]
+// (measured: 2,000 vertices, 0.99).
 TEST(Remesh, DsrKeepsTheBunnysShapeAtTheVertexBudget) {
   RemeshOptions o = budget(2000, recon::RemeshMethod::Dsr);
   o.steps = 100;
-  expect_good_remesh("bunny.off", o, 0.015);
+  expect_good_remesh("bunny.off", o, 0.015, 0.98, 0.03);
 }
 
 // Cheburashka at 2,000 vertices with the default 300 steps once came out non-manifold:
 // two charts beside a nearly straight curve both filled the ear of three of its
-// samples, folded onto each other (dsr now drops such pairs and says so).
+// samples, folded onto each other (dsr now drops such pairs and says so). Its
+// angles: 0.98 in [30, 90] measured (0.90 without the clean-up pass).
 TEST(Remesh, DsrKeepsCheburashkaManifoldWhereChartsFoldAnEar) {
-  expect_good_remesh("cheburashka.off", budget(2000, recon::RemeshMethod::Dsr), 0.03);
+  expect_good_remesh("cheburashka.off", budget(2000, recon::RemeshMethod::Dsr), 0.03, 0.97, 0.03);
 }
 
 // The mean length of the edges at the output vertices nearest to input vertices of

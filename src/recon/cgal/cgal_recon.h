@@ -12,12 +12,14 @@ namespace geograd::recon::cgal {
 
 // For each query point (n x 3), the distance to the nearest point of the mesh's
 // surface and the face that point lies on (an AABB tree over the faces of
-// non-zero area). The mesh must have such a face and valid indices.
+// non-zero area), and that point. The mesh must have such a face and valid indices.
 struct ClosestFaces {
   std::vector<double> distance;  // n
   std::vector<int32_t> face;     // n, indices into mesh.faces
+  std::vector<double> point;     // n x 3
 };
 ClosestFaces closest_faces(const io::TriangleSoup& mesh, const std::vector<float>& points);
+ClosestFaces closest_faces(const io::TriangleSoup& mesh, const std::vector<double>& points);
 
 // Pairs of faces intersecting other than in a shared edge or vertex (see
 // recon/mesh_quality.h for what is counted on a non-manifold mesh).
