@@ -75,14 +75,18 @@ double turn(const Vec& n1, const Vec& n2) {
   return l > 0 ? std::acos(std::clamp(dot(n1, n2) / l, -1.0, 1.0)) : 3.14159265358979323846;
 }
 
-// The faces on each side of every edge (the second -1 on the boundary).
+// The faces on each side of every edge: the second -1 on the boundary, both -1 on
+// an edge of more than two faces (which, like a boundary edge, nothing changes).
 std::unordered_map<uint64_t, std::array<int32_t, 2>> edge_faces(const std::vector<int32_t>& faces) {
   std::unordered_map<uint64_t, std::array<int32_t, 2>> out;
+  std::unordered_map<uint64_t, int> count;
   for (size_t t = 0; t < faces.size() / 3; ++t)
     for (int k = 0; k < 3; ++k) {
-      auto [it, added] = out.try_emplace(edge_key(faces[3 * t + k], faces[3 * t + (k + 1) % 3]),
-                                         std::array<int32_t, 2>{static_cast<int32_t>(t), -1});
-      if (!added) it->second[1] = static_cast<int32_t>(t);
+      const uint64_t key = edge_key(faces[3 * t + k], faces[3 * t + (k + 1) % 3]);
+      std::array<int32_t, 2>& sides = out.try_emplace(key, std::array<int32_t, 2>{static_cast<int32_t>(t), -1}).first->second;
+      const int n = ++count[key];
+      if (n == 2) sides[1] = static_cast<int32_t>(t);
+      if (n > 2) sides = {-1, -1};
     }
   return out;
 }
@@ -166,8 +170,8 @@ std::vector<std::vector<int32_t>> vertex_faces(const std::vector<int32_t>& faces
 // where the two ends share exactly the two neighbours opposite the edge (so the
 // mesh stays manifold), those keep at least three faces, no new edge is longer
 // than `longest`, no face turns by more than 30 degrees, and the changed faces'
-// shape is `no_worse`. A collapse's neighbourhood is not touched again in the same call
-// (its faces lists are out of date). Returns the collapses.
+// shape is `no_worse`. A collapse's neighbourhood is not touched again in the same
+// call (its faces lists are out of date). At most `most` collapses; returns how many.
 int64_t collapse_short_edges(Mesh& m, double feature, double shortest, double longest, int64_t most,
                              const io::TriangleSoup& surface) {
   const int64_t V = static_cast<int64_t>(m.x.size() / 3);
@@ -194,7 +198,7 @@ int64_t collapse_short_edges(Mesh& m, double feature, double shortest, double lo
   for (size_t i = 0; i < candidates.size() && collapses < most; ++i) {
     int32_t a = static_cast<int32_t>(candidates[i].second >> 32), b = static_cast<int32_t>(candidates[i].second & 0xffffffffu);
     if (touched[a] || touched[b]) continue;
-    if (!movable[b]) std::swap(a, b);  // a goes, b stays (and moves when it may)
+    if (!movable[a]) std::swap(a, b);  // a goes, b stays (and moves when it may)
     const Vec target = !movable[b] ? m.at(b) : Vec{projected[3 * i], projected[3 * i + 1], projected[3 * i + 2]};
     std::vector<int32_t> around_a, around_b, between;
     for (int32_t t : star[a])

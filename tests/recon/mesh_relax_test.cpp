@@ -85,6 +85,43 @@ TEST(MeshRelax, CollapsesShortEdgesDownToTheVertexFloor) {
   }
 }
 
+// Collapses on a flat grid of cells of 0.1 x 0.05 (target edge 0.1):
+// an edge with one end on the boundary collapses onto that end, so the rectangle
+// keeps its corners, its area and its one boundary loop, and all stays in its plane.
+TEST(MeshRelax, CollapsesKeepTheBoundaryWhereItIs) {
+  const int n = 10;
+  auto flattened = [](io::TriangleSoup m) {
+    for (size_t v = 0; v < m.vertices.size() / 3; ++v) m.vertices[3 * v + 1] *= 0.5;
+    return m;
+  };
+  const io::TriangleSoup grid = flattened(open_grid(n));
+  std::vector<double> x = grid.vertices;
+  std::vector<int32_t> f = grid.faces;
+  recon::MeshRelaxOptions o;
+  o.target_edge = 0.1;
+  const recon::MeshRelaxStats stats = recon::relax_mesh(x, f, flattened(open_grid(1)), o);
+  EXPECT_GT(stats.collapses, 5);
+  const recon::MeshQuality q = recon::mesh_quality(soup(x, f, "collapsed"));
+  EXPECT_TRUE(q.manifold());
+  EXPECT_EQ(q.boundary_loops, 1);
+  double area = 0;
+  std::vector<char> used(x.size() / 3, 0);
+  for (size_t t = 0; t < f.size(); t += 3) {
+    const double* a = &x[3 * f[t]];
+    const double* b = &x[3 * f[t + 1]];
+    const double* c = &x[3 * f[t + 2]];
+    area += 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    used[f[t]] = used[f[t + 1]] = used[f[t + 2]] = 1;
+  }
+  EXPECT_NEAR(area, 0.5, 1e-12);
+  for (int corner : {0, n, n * (n + 1), (n + 1) * (n + 1) - 1}) {
+    EXPECT_TRUE(used[corner]) << corner;
+    EXPECT_EQ(x[3 * corner], grid.vertices[3 * corner]);
+    EXPECT_EQ(x[3 * corner + 1], grid.vertices[3 * corner + 1]);
+  }
+  for (size_t v = 0; v < x.size() / 3; ++v) EXPECT_EQ(x[3 * v + 2], 0.0);
+}
+
 // A cube's vertices all lie on feature edges (faces at 90 degrees): nothing moves
 // and no edge flips across a crease.
 TEST(MeshRelax, FeaturesStayPut) {
