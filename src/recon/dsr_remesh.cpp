@@ -209,6 +209,7 @@ RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& optio
   t = Clock::now();
   MeshRelaxOptions relax;
   relax.target_edge = target_edge;
+  relax.feature_deg = options.sharp_angle_deg;
   relax.min_vertices = options.target_vertices;  // collapses towards the budget, not below it
   relax_mesh(out.vertices, out.faces, mesh, relax);
   drop_unused_vertices(out.vertices, out.faces);

@@ -26,7 +26,7 @@ namespace geograd::recon {
 struct MeshRelaxOptions {
   int rounds = 3;               // of collapses, flips and relaxation (then a last round of flips)
   double flat_deg = 30;         // an edge flips only when its faces, before and after, turn by less
-  double feature_deg = 45;      // vertices on edges whose faces turn by more do not move
+  double feature_deg = 60;      // vertices on edges whose faces turn by more do not move
   double target_edge = 0;       // > 0: collapse edges shorter than collapse_below of it, unless
   double collapse_below = 0.8;  // that makes one longer than collapse_longest of it (CGAL's 4/5
   double collapse_longest = 4.0 / 3;  // and 4/3); 0: no collapses

@@ -14,7 +14,12 @@
 // aimed at the local length, the vertex count kept); `align_curvature` adds the
 // method's alignment loss towards the principal directions (recon/chart_remesh.h;
 // measured by recon/curvature_alignment.h). Both fit principal curvatures
-// (recon/curvature.h) first, the stage "curvature".
+// (recon/curvature.h) first, the stage "curvature". A clean-up pass ends it
+// (recon/mesh_relax.h: short-edge collapses down to the vertex budget, flips
+// between nearly coplanar faces, tangential relaxation projected onto the input,
+// sharp edges kept as for Isotropic), because the charts' seams, corners and
+// narrow strips, where the optimisation cannot move the shared boundary samples,
+// are where its triangles are worst.
 //
 // RemeshMethod::Isotropic is the baseline: CGAL's isotropic remeshing
 // (Polygon_mesh_processing::isotropic_remeshing: split edges longer than 4/3 of
@@ -64,7 +69,8 @@ struct RemeshOptions {
   uint64_t seed = 0;            // for methods that draw random numbers (Isotropic draws none)
   int steps = 0;                // 0: the method's default. Isotropic: rounds of split / collapse / flip /
                                 // relax (5); Dsr: Adam steps per chart (300)
-  double sharp_angle_deg = 60;  // edges whose faces turn by more are kept as features (Isotropic)
+  double sharp_angle_deg = 60;  // edges whose faces turn by more are kept as features (Isotropic,
+                                // and the vertices on them by Dsr's clean-up pass)
   // Called with a line of progress (Dsr: as each chart is done, with an ETA); may be empty.
   std::function<void(const std::string&)> progress;
 };
