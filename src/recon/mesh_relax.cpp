@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <unordered_map>
 
 #include "cgal/cgal_recon.h"
@@ -23,10 +24,13 @@ Vec cross(const Vec& a, const Vec& b) {
 double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double norm(const Vec& a) { return std::sqrt(dot(a, a)); }
 
+// An undirected edge as one number, and its two ends (the smaller first).
 uint64_t edge_key(int32_t a, int32_t b) {
   if (a > b) std::swap(a, b);
   return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
 }
+int32_t first_end(uint64_t key) { return static_cast<int32_t>(key >> 32); }
+int32_t second_end(uint64_t key) { return static_cast<int32_t>(key & 0xffffffffu); }
 
 constexpr double kDegree = 3.14159265358979323846 / 180;
 
@@ -83,7 +87,8 @@ std::unordered_map<uint64_t, std::array<int32_t, 2>> edge_faces(const std::vecto
   for (size_t t = 0; t < faces.size() / 3; ++t)
     for (int k = 0; k < 3; ++k) {
       const uint64_t key = edge_key(faces[3 * t + k], faces[3 * t + (k + 1) % 3]);
-      std::array<int32_t, 2>& sides = out.try_emplace(key, std::array<int32_t, 2>{static_cast<int32_t>(t), -1}).first->second;
+      std::array<int32_t, 2>& sides =
+          out.try_emplace(key, std::array<int32_t, 2>{static_cast<int32_t>(t), -1}).first->second;
       const int n = ++count[key];
       if (n == 2) sides[1] = static_cast<int32_t>(t);
       if (n > 2) sides = {-1, -1};
@@ -102,7 +107,7 @@ int32_t third(const std::vector<int32_t>& faces, int32_t t, int32_t a, int32_t b
 int64_t flip_edges(Mesh& m, double flat) {
   auto edges = edge_faces(m.f);
   std::vector<int32_t> valence(m.x.size() / 3, 0);
-  for (const auto& [k, t] : edges) ++valence[k >> 32], ++valence[k & 0xffffffffu];
+  for (const auto& [k, t] : edges) ++valence[first_end(k)], ++valence[second_end(k)];
   int64_t flips = 0;
   for (int pass = 0; pass < 10; ++pass) {
     int64_t flipped = 0;
@@ -113,7 +118,7 @@ int64_t flip_edges(Mesh& m, double flat) {
       const auto found = edges.find(k);
       if (found == edges.end() || found->second[1] < 0) continue;
       const auto [t1, t2] = found->second;
-      int32_t a = static_cast<int32_t>(k >> 32), b = static_cast<int32_t>(k & 0xffffffffu);
+      int32_t a = first_end(k), b = second_end(k);
       if (valence[a] <= 3 || valence[b] <= 3) continue;
       // Orient a -> b as in t1 = (a, b, c); then t2 = (b, a, d).
       for (int j = 0; j < 3; ++j)
@@ -149,7 +154,7 @@ int64_t flip_edges(Mesh& m, double flat) {
 std::vector<char> movable_vertices(const Mesh& m, double feature) {
   std::vector<char> movable(m.x.size() / 3, 1);
   for (const auto& [k, t] : edge_faces(m.f)) {
-    const int32_t a = static_cast<int32_t>(k >> 32), b = static_cast<int32_t>(k & 0xffffffffu);
+    const int32_t a = first_end(k), b = second_end(k);
     const bool fixed = t[1] < 0 || turn(m.area_normal(m.f[3 * t[0]], m.f[3 * t[0] + 1], m.f[3 * t[0] + 2]),
                                         m.area_normal(m.f[3 * t[1]], m.f[3 * t[1] + 1], m.f[3 * t[1] + 2])) > feature;
     if (fixed) movable[a] = movable[b] = 0;
@@ -180,14 +185,14 @@ int64_t collapse_short_edges(Mesh& m, double feature, double shortest, double lo
   std::vector<std::pair<double, uint64_t>> candidates;
   std::vector<double> midpoints;
   for (const auto& [k, t] : edge_faces(m.f)) {
-    const int32_t a = static_cast<int32_t>(k >> 32), b = static_cast<int32_t>(k & 0xffffffffu);
+    const int32_t a = first_end(k), b = second_end(k);
     const double length = norm(sub(m.at(a), m.at(b)));
     if (t[1] < 0 || length >= shortest || (!movable[a] && !movable[b])) continue;
     candidates.emplace_back(length, k);
   }
   std::sort(candidates.begin(), candidates.end());
   for (const auto& [length, k] : candidates) {
-    const Vec mid = scaled(add(m.at(static_cast<int32_t>(k >> 32)), m.at(static_cast<int32_t>(k & 0xffffffffu))), 0.5);
+    const Vec mid = scaled(add(m.at(first_end(k)), m.at(second_end(k))), 0.5);
     midpoints.insert(midpoints.end(), mid.begin(), mid.end());
   }
   if (candidates.empty()) return 0;
@@ -196,7 +201,7 @@ int64_t collapse_short_edges(Mesh& m, double feature, double shortest, double lo
   std::vector<char> dead(m.f.size() / 3, 0), touched(static_cast<size_t>(V), 0);
   int64_t collapses = 0;
   for (size_t i = 0; i < candidates.size() && collapses < most; ++i) {
-    int32_t a = static_cast<int32_t>(candidates[i].second >> 32), b = static_cast<int32_t>(candidates[i].second & 0xffffffffu);
+    int32_t a = first_end(candidates[i].second), b = second_end(candidates[i].second);
     if (touched[a] || touched[b]) continue;
     if (!movable[a]) std::swap(a, b);  // a goes, b stays (and moves when it may)
     const Vec target = !movable[b] ? m.at(b) : Vec{projected[3 * i], projected[3 * i + 1], projected[3 * i + 2]};
@@ -209,7 +214,8 @@ int64_t collapse_short_edges(Mesh& m, double feature, double shortest, double lo
       std::sort(list->begin(), list->end());
       list->erase(std::unique(list->begin(), list->end()), list->end());
     }
-    std::set_intersection(around_a.begin(), around_a.end(), around_b.begin(), around_b.end(), std::back_inserter(between));
+    std::set_intersection(around_a.begin(), around_a.end(), around_b.begin(), around_b.end(),
+                          std::back_inserter(between));
     if (between.size() != 4) continue;  // a, b and the two opposite corners
     bool ok = true;
     for (int32_t v : between)
@@ -247,7 +253,8 @@ int64_t collapse_short_edges(Mesh& m, double feature, double shortest, double lo
     }
     ok = ok && no_worse(after, before);
     if (!ok) {
-      for (size_t j = 0; j < kept.size(); ++j) std::copy(old_faces.begin() + 3 * j, old_faces.begin() + 3 * j + 3, m.f.begin() + 3 * kept[j]);
+      for (size_t j = 0; j < kept.size(); ++j)
+        std::copy(old_faces.begin() + 3 * j, old_faces.begin() + 3 * j + 3, m.f.begin() + 3 * kept[j]);
       for (int k = 0; k < 3; ++k) m.x[3 * b + k] = old_b[k];
       continue;
     }
@@ -265,8 +272,9 @@ int64_t collapse_short_edges(Mesh& m, double feature, double shortest, double lo
 }
 
 // One Jacobi round of tangential relaxation of the movable vertices, projected onto
-// the surface; each move is then kept only if it raises the smallest angle of the
-// vertex's faces and turns none of them by more than 30 degrees. Returns the moves kept.
+// the surface; each move is then kept (in vertex order, against its neighbours'
+// positions so far) only if it `helps` the vertex's faces and turns none of them by
+// more than 30 degrees. Returns the moves kept.
 int64_t relax_vertices(Mesh& m, double feature, const io::TriangleSoup& surface) {
   const int64_t V = static_cast<int64_t>(m.x.size() / 3);
   const std::vector<char> movable = movable_vertices(m, feature);
@@ -322,7 +330,8 @@ int64_t relax_vertices(Mesh& m, double feature, const io::TriangleSoup& surface)
 
 }  // namespace
 
-MeshRelaxStats relax_mesh(std::vector<double>& vertices, std::vector<int32_t>& faces, const io::TriangleSoup& surface, const MeshRelaxOptions& options) {
+MeshRelaxStats relax_mesh(std::vector<double>& vertices, std::vector<int32_t>& faces, const io::TriangleSoup& surface,
+                          const MeshRelaxOptions& options) {
   GEOGRAD_CHECK(vertices.size() % 3 == 0 && faces.size() % 3 == 0, "relax_mesh: ", vertices.size(),
                 " vertex coordinates and ", faces.size(), " face corners are not triples");
   for (int32_t v : faces)
