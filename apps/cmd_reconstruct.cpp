@@ -5,7 +5,8 @@
 //            [--adaptive] [--align curvature] [--sharp-angle D] [--steps K] [--seed S];
 //            dsr's failed charts listed
 //   a cloud: cleaned, given oriented normals and meshed (recon/point_surface.h):
-//            [--normals keep|estimate] [--outliers P] [--grid-cell L] [--neighbours K]
+//            [--normals keep|estimate] [--outliers P] [--grid-cell L] [--neighbours K],
+//            dsr: [--vertices N] [--steps K] [--seed S]
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -150,17 +151,18 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
   sub->add_option("--method", opt->method,
                   "A mesh: isotropic (CGAL's isotropic remeshing, the baseline; default) or dsr (differentiable surface "
                   "triangulation, chart by chart). A cloud: poisson (CGAL's Poisson reconstruction, watertight; "
-                  "default) or afront (CGAL's advancing front, through the points)")
+                  "default), afront (CGAL's advancing front, through the points) or dsr (Poisson's surface remeshed "
+                  "by dsr)")
       ->check(CLI::IsMember(names));
   std::vector<CLI::Option*> mesh_only, cloud_only;
   CLI::Option* edge = sub->add_option("--target-edge", opt->remesh.target_edge, "Mesh: target edge length")
                           ->check(positive_number());
   mesh_only.push_back(edge);
-  mesh_only.push_back(sub->add_option("--vertices", opt->remesh.target_vertices,
-                                      "Mesh: about this many vertices (within a few percent), instead of --target-edge; "
-                                      "neither: the input's mean edge length")
-                          ->check(number_in(4, kMaxVertices))
-                          ->excludes(edge));
+  sub->add_option("--vertices", opt->remesh.target_vertices,
+                  "About this many vertices (within a few percent). A mesh: instead of --target-edge; neither: the "
+                  "input's mean edge length. A cloud, dsr: Poisson's count when not given")
+      ->check(number_in(4, kMaxVertices))
+      ->excludes(edge);
   mesh_only.push_back(sub->add_flag("--adaptive", opt->remesh.adaptive,
                                     "Mesh, dsr: edges following curvature, up to 4.6 times shorter where the surface "
                                     "bends most, at the same vertex budget"));
@@ -172,13 +174,11 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
                                       "Mesh, isotropic: edges whose faces turn by more than this many degrees are kept "
                                       "as features (default 60; 180: none)")
                           ->check(number_in(0, 180)));
-  mesh_only.push_back(sub->add_option("--steps", opt->remesh.steps,
-                                      "Mesh: isotropic remeshing rounds (default 5); dsr optimisation steps per chart "
-                                      "(default 300)")
-                          ->check(number_in(1, 100000)));
-  mesh_only.push_back(
-      sub->add_option("--seed", opt->remesh.seed, "Mesh: seed, for methods that draw random numbers (default 0)")
-          ->check(seed_value()));
+  sub->add_option("--steps", opt->remesh.steps,
+                  "isotropic: remeshing rounds (default 5); dsr: optimisation steps per chart (default 300)")
+      ->check(number_in(1, 100000));
+  sub->add_option("--seed", opt->remesh.seed, "Seed, for methods that draw random numbers (default 0)")
+      ->check(seed_value());
   cloud_only.push_back(sub->add_option("--normals", opt->normals,
                                        "Cloud: keep the file's normals (the default when it has them) or estimate "
                                        "them (jet fitting, oriented by a spanning tree)")
@@ -219,7 +219,11 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
             for (const auto& [name, method] : recon::surface_methods())
               if (name == opt->method) opt->cloud.method = method, known = true;
             GEOGRAD_CHECK(known, opt->input, ": --method ", opt->method, " remeshes meshes, and this file is a point "
-                          "cloud (for clouds: poisson, afront)");
+                          "cloud (for clouds: poisson, afront, dsr)");
+            opt->cloud.target_vertices = opt->remesh.target_vertices;
+            opt->cloud.steps = opt->remesh.steps;
+            opt->cloud.seed = opt->remesh.seed;
+            opt->cloud.progress = [&globals](const std::string& line) { log(globals) << line << std::endl; };
             opt->cloud.normals = opt->normals == "estimate" || (opt->normals.empty() && !input.normals.defined())
                                      ? recon::NormalPolicy::Estimate
                                      : recon::NormalPolicy::Keep;

@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   libjemalloc2 python3 xz-utils
   strace                            # the kill-at-every-write resume test
+  libusb-1.0-0                      # open3d-cpu's wheel links it (the reconstruction peers, bench/peer/)
   clang-14 libfuzzer-14-dev lld-14  # the fuzz/ harnesses (scripts/fuzz.sh)
 )
 

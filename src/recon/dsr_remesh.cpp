@@ -211,6 +211,7 @@ RemeshResult dsr_remesh(const io::TriangleSoup& mesh, const RemeshOptions& optio
   relax.target_edge = target_edge;
   relax.feature_deg = options.sharp_angle_deg;
   relax.min_vertices = options.target_vertices;  // collapses towards the budget, not below it
+  relax.keep_directions = options.align_curvature;
   relax_mesh(out.vertices, out.faces, mesh, relax);
   drop_unused_vertices(out.vertices, out.faces);
   out.stages.push_back({"relax", seconds_since(t)});

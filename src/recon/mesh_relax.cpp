@@ -348,10 +348,11 @@ MeshRelaxStats relax_mesh(std::vector<double>& vertices, std::vector<int32_t>& f
       stats.collapses += collapse_short_edges(m, feature, options.collapse_below * options.target_edge,
                                               options.collapse_longest * options.target_edge,
                                               in_use - stats.collapses - options.min_vertices, surface);
+    if (options.keep_directions) continue;
     stats.flips += flip_edges(m, flat);
     stats.moves += relax_vertices(m, feature, surface);
   }
-  stats.flips += flip_edges(m, flat);
+  if (!options.keep_directions) stats.flips += flip_edges(m, flat);
   return stats;
 }
 

@@ -17,12 +17,38 @@ constexpr int kSpacingNeighbours = 6;
 
 using Clock = std::chrono::steady_clock;
 
+bool all_coincide(const std::vector<double>& xyz) {
+  for (size_t i = 3; i < xyz.size(); ++i)
+    if (xyz[i] != xyz[i % 3]) return false;
+  return true;
+}
+
+// Dsr: Poisson's surface remeshed by the differentiable triangulation.
+void refine(PointSurfaceResult& r, const PointSurfaceOptions& o, const std::string& source) {
+  RemeshOptions remesh_options;
+  remesh_options.method = RemeshMethod::Dsr;
+  remesh_options.target_vertices = o.target_vertices > 0 ? o.target_vertices : r.num_vertices();
+  remesh_options.steps = o.steps;
+  remesh_options.seed = o.seed;
+  remesh_options.progress = o.progress;
+  io::TriangleSoup poisson;
+  poisson.source = source + " (its Poisson surface)";
+  poisson.vertices = std::move(r.vertices);
+  poisson.faces = std::move(r.faces);
+  RemeshResult m = remesh(poisson, remesh_options);
+  r.vertices = std::move(m.vertices);
+  r.faces = std::move(m.faces);
+  r.stages.insert(r.stages.end(), m.stages.begin(), m.stages.end());
+  r.warnings.insert(r.warnings.end(), m.warnings.begin(), m.warnings.end());
+}
+
 }  // namespace
 
 const std::vector<std::pair<std::string, SurfaceMethod>>& surface_methods() {
   static const std::vector<std::pair<std::string, SurfaceMethod>> methods = {
       {"poisson", SurfaceMethod::Poisson},
       {"afront", SurfaceMethod::AdvancingFront},
+      {"dsr", SurfaceMethod::Dsr},
   };
   return methods;
 }
@@ -42,6 +68,11 @@ PointSurfaceResult reconstruct_from_points(const std::vector<double>& xyz_in, co
                 " is not a length (0 for no simplification)");
   GEOGRAD_CHECK(o.normal_neighbours >= 6 && o.normal_neighbours <= 1000, source, ": reconstruct: ",
                 o.normal_neighbours, " normal neighbours (give 6 to 1000)");
+  GEOGRAD_CHECK(o.method == SurfaceMethod::Dsr || (o.target_vertices == 0 && o.steps == 0), source,
+                ": reconstruct: a vertex count and steps are for dsr; ", surface_method_name(o.method),
+                " meshes at the cloud's own spacing");
+  GEOGRAD_CHECK(o.target_vertices >= 0 && o.steps >= 0, source, ": reconstruct: ", o.target_vertices,
+                " vertices and ", o.steps, " steps (0 for the defaults)");
   GEOGRAD_CHECK(xyz_in.size() % 3 == 0 && (normals_in.empty() || normals_in.size() == xyz_in.size()), source,
                 ": reconstruct: ", xyz_in.size(), " coordinates and ", normals_in.size(), " normal components");
   for (double x : xyz_in) GEOGRAD_CHECK(std::isfinite(x), source, ": a point coordinate is NaN or infinite");
@@ -66,6 +97,7 @@ PointSurfaceResult reconstruct_from_points(const std::vector<double>& xyz_in, co
   });
   GEOGRAD_CHECK(static_cast<int64_t>(xyz.size() / 3) >= kMinPoints, source, ": ", xyz.size() / 3,
                 " points left after removing outliers and simplifying; a surface needs at least ", kMinPoints);
+  GEOGRAD_CHECK(!all_coincide(xyz), source, ": all ", xyz.size() / 3, " points are at one position; no surface");
   stage("normals", [&] {
     if (!keep_normals) r.unoriented = cgal::estimate_oriented_normals(xyz, normals, o.normal_neighbours);
   });
@@ -79,12 +111,13 @@ PointSurfaceResult reconstruct_from_points(const std::vector<double>& xyz_in, co
   r.spacing = cgal::average_spacing(xyz, kSpacingNeighbours);
   bool found = false;
   stage("surface", [&] {
-    found = o.method == SurfaceMethod::Poisson ? cgal::poisson_surface(xyz, normals, r.spacing, r.vertices, r.faces)
-                                               : cgal::advancing_front_surface(xyz, r.vertices, r.faces);
+    found = o.method == SurfaceMethod::AdvancingFront ? cgal::advancing_front_surface(xyz, r.vertices, r.faces)
+                                                      : cgal::poisson_surface(xyz, normals, r.spacing, r.vertices, r.faces);
   });
   GEOGRAD_CHECK(found, source, ": ", surface_method_name(o.method), " found no surface in ", r.used_points,
-                " points", o.method == SurfaceMethod::Poisson ? " (are the normals consistently oriented?)" : "");
+                " points", o.method != SurfaceMethod::AdvancingFront ? " (are the normals consistently oriented?)" : "");
   drop_unused_vertices(r.vertices, r.faces);
+  if (o.method == SurfaceMethod::Dsr) refine(r, o, source);
   return r;
 }
 

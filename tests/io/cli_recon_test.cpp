@@ -2,6 +2,7 @@
 // JSON, and bad command lines and inputs with their exit codes and nothing written.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -30,6 +31,24 @@ class CliRecon : public geograd::testing::CliFixture {
     return path;
   }
   std::string quoted(const std::string& p) { return "'" + p + "'"; }
+  // n points of the unit sphere (a Fibonacci lattice) as XYZ text, or as ASCII PLY
+  // with their outward normals.
+  std::string sphere_cloud(const std::string& name, int n, bool with_normals) {
+    std::string text = with_normals ? "ply\nformat ascii 1.0\nelement vertex " + std::to_string(n) +
+                                          "\nproperty float x\nproperty float y\nproperty float z\nproperty float "
+                                          "nx\nproperty float ny\nproperty float nz\nend_header\n"
+                                    : "";
+    for (int i = 0; i < n; ++i) {
+      const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z), a = M_PI * (3 - std::sqrt(5.0)) * i;
+      const double p[3] = {r * std::cos(a), r * std::sin(a), z};
+      for (int k = 0; k < (with_normals ? 2 : 1); ++k)
+        for (double x : p) text += std::to_string(x) + " ";
+      text += "\n";
+    }
+    const std::string path = dir.file(name);
+    write_bytes(path, text);
+    return path;
+  }
   // Nothing but the command's own stdout / stderr captures in the scratch folder.
   std::set<std::string> files() {
     std::set<std::string> names;
@@ -175,6 +194,72 @@ TEST_F(CliRecon, ReconstructJsonListsTheChartsThatFailed) {
   EXPECT_TRUE(c["seconds"].contains("curvature"));
   // Four vertices are too few for a jet fit: the sizes stay uniform, and it says so.
   EXPECT_TRUE(contains(c["warnings"].dump(), "too few neighbours for a curvature fit")) << c["warnings"];
+}
+
+TEST_F(CliRecon, ReconstructMeshesAPointCloudWithPoissonOrAdvancingFront) {
+  const std::string xyz = sphere_cloud("sphere.xyz", 2000, false);
+  const std::string out = dir.file("sphere.ply");
+  const Outcome r = run("reconstruct " + quoted(xyz) + " --out " + quoted(out) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "poisson");
+  EXPECT_EQ(j["normals"], "estimated");  // an XYZ file has none
+  EXPECT_EQ(j["input_points"], 2000);
+  EXPECT_EQ(j["used_points"], 2000);
+  EXPECT_EQ(j["manifold"], true);
+  EXPECT_EQ(j["boundary_loops"], 0);
+  for (const char* stage : {"outliers", "simplify", "normals", "surface", "write", "total"})
+    EXPECT_TRUE(j["seconds"].contains(stage)) << stage;
+  EXPECT_EQ(geograd::io::read_mesh(out).num_faces(), j["faces"].get<int64_t>());
+
+  const std::string ply = sphere_cloud("sphere_normals.ply", 2000, true);
+  const Outcome kept = run("reconstruct " + quoted(ply) + " --out " + quoted(dir.file("kept.obj")) + " --json");
+  ASSERT_EQ(kept.exit_code, 0) << kept.err;
+  EXPECT_EQ(nlohmann::json::parse(kept.out)["normals"], "kept");
+
+  const Outcome afront = run("reconstruct " + quoted(ply) + " --out " + quoted(dir.file("afront.ply")) +
+                             " --method afront --normals estimate --grid-cell 0.05");
+  ASSERT_EQ(afront.exit_code, 0) << afront.err;
+  EXPECT_TRUE(contains(afront.out, "(afront from ")) << afront.out;
+  EXPECT_TRUE(contains(afront.out, "of 2000 points, normals estimated")) << afront.out;
+
+  const Outcome dsr = run("reconstruct " + quoted(ply) + " --out " + quoted(dir.file("dsr.ply")) +
+                          " --method dsr --vertices 400 --steps 30 --json");
+  ASSERT_EQ(dsr.exit_code, 0) << dsr.err;
+  const nlohmann::json d = nlohmann::json::parse(dsr.out);
+  EXPECT_EQ(d["method"], "dsr");
+  EXPECT_NEAR(d["vertices"].get<double>(), 400, 40);
+  EXPECT_TRUE(d["seconds"].contains("surface") && d["seconds"].contains("relax")) << d["seconds"];
+}
+
+TEST_F(CliRecon, ReconstructRefusesFlagsForTheOtherKindOfInput) {
+  const std::string cloud = sphere_cloud("c.xyz", 200, false);
+  const std::string mesh = dir.file("t.obj");
+  write_bytes(mesh, read_bytes(kMeshData + "tetrahedron.obj"));
+  const std::string few = dir.file("few.xyz");
+  write_bytes(few, "0 0 0\n1 0 0\n0 1 0\n");
+  const std::string out = " --out " + quoted(dir.file("out.ply"));
+  struct Case {
+    std::string args, message;
+    int exit_code;
+  };
+  const Case cases[] = {
+      {quoted(cloud) + out + " --target-edge 0.1", "--target-edge is for meshes", 1},
+      {quoted(cloud) + out + " --vertices 100", "are for dsr", 1},
+      {quoted(cloud) + out + " --method isotropic", "remeshes meshes", 1},
+      {quoted(mesh) + out + " --normals estimate", "--normals is for point clouds", 1},
+      {quoted(mesh) + out + " --method poisson", "reconstructs point clouds", 1},
+      {quoted(few) + out, "3 points", 1},
+      {quoted(cloud) + out + " --outliers 60", "--outliers", 2},
+      {quoted(cloud) + out + " --normals sideways", "--normals", 2},
+      {quoted(cloud) + out + " --neighbours 2", "--neighbours", 2},
+  };
+  for (const Case& c : cases) {
+    const Outcome r = run("reconstruct " + c.args);
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, c.message)) << c.args << "\n" << r.err;
+    EXPECT_EQ(files(), (std::set<std::string>{"c.xyz", "t.obj", "few.xyz"})) << c.args;
+  }
 }
 
 }  // namespace

@@ -38,6 +38,12 @@ TEST(MeshRelax, JitteredFlatGridGetsBetterAnglesAndStaysFlat) {
   const recon::MeshQuality before = recon::mesh_quality(grid);
   std::vector<double> x = grid.vertices;
   std::vector<int32_t> f = grid.faces;
+  recon::MeshRelaxOptions keep;
+  keep.keep_directions = true;  // collapses only, and there is no target edge: nothing changes
+  const recon::MeshRelaxStats kept = recon::relax_mesh(x, f, open_grid(1), keep);
+  EXPECT_EQ(kept.flips + kept.moves + kept.collapses, 0);
+  EXPECT_EQ(x, grid.vertices);
+  EXPECT_EQ(f, grid.faces);
   const recon::MeshRelaxStats stats = recon::relax_mesh(x, f, open_grid(1));
   const recon::MeshQuality after = recon::mesh_quality(soup(x, f, "relaxed"));
   EXPECT_GT(stats.flips, 0);

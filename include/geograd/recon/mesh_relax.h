@@ -31,6 +31,8 @@ struct MeshRelaxOptions {
   double collapse_below = 0.8;  // that makes one longer than collapse_longest of it (CGAL's 4/5
   double collapse_longest = 4.0 / 3;  // and 4/3); 0: no collapses
   int64_t min_vertices = 0;     // collapses stop when the faces use this many vertices
+  bool keep_directions = false; // collapses only: no flips, no relaxation (both turn edges away
+                                // from directions an optimisation aligned them with)
 };
 
 struct MeshRelaxStats {

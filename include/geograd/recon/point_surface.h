@@ -19,7 +19,12 @@
 //   AdvancingFront   CGAL's advancing-front reconstruction (Cohen-Steiner and Da 2004):
 //                    interpolates the points themselves (no normals needed), keeps
 //                    detail and noise, leaves holes where sampling is sparse
+//   Dsr              Poisson's surface remeshed by the differentiable surface
+//                    triangulation (recon/remesh.h, RemeshMethod::Dsr) at
+//                    `target_vertices` (0: as many as Poisson's mesh has): the same
+//                    surface with well-shaped triangles, stages of both
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,10 +33,10 @@
 
 namespace geograd::recon {
 
-enum class SurfaceMethod { Poisson, AdvancingFront };
+enum class SurfaceMethod { Poisson, AdvancingFront, Dsr };
 enum class NormalPolicy { Estimate, Keep };
 
-// Every method by its command-line name ("poisson", "afront"): the one list the CLI reads.
+// Every method by its command-line name ("poisson", "afront", "dsr"): the one list the CLI reads.
 const std::vector<std::pair<std::string, SurfaceMethod>>& surface_methods();
 const std::string& surface_method_name(SurfaceMethod method);
 
@@ -41,6 +46,10 @@ struct PointSurfaceOptions {
   double outlier_percent = 0;  // in [0, 50)
   double grid_cell = 0;        // >= 0; 0: no simplification
   int normal_neighbours = 18;  // in [6, 1000]
+  int64_t target_vertices = 0; // Dsr: about this many vertices (0: Poisson's count)
+  int steps = 0;               // Dsr: Adam steps per chart (0: its default)
+  uint64_t seed = 0;           // Dsr
+  std::function<void(const std::string&)> progress;  // Dsr: a line per chart; may be empty
 };
 
 struct PointSurfaceResult {
@@ -49,7 +58,7 @@ struct PointSurfaceResult {
   int64_t input_points = 0, outliers = 0, simplified = 0, unoriented = 0;  // removed at each stage
   int64_t used_points = 0;            // what the surface was made from
   double spacing = 0;                 // mean distance to the 6 nearest neighbours, after preparation
-  std::vector<RemeshStage> stages;    // "outliers", "simplify", "normals", "surface"
+  std::vector<RemeshStage> stages;    // "outliers", "simplify", "normals", "surface" (Dsr: then the remesh's)
   std::vector<std::string> warnings;
 
   int64_t num_vertices() const { return static_cast<int64_t>(vertices.size() / 3); }
@@ -58,7 +67,8 @@ struct PointSurfaceResult {
 
 // xyz: N x 3; normals: N x 3 or empty. Errors (geograd::Error naming `source`):
 // options out of range, non-finite coordinates, fewer than 10 points (before or
-// after preparation), Keep without normals, a reconstruction that gives no surface.
+// after preparation), Keep without normals, a reconstruction that gives no surface,
+// target_vertices or steps for a method other than Dsr.
 PointSurfaceResult reconstruct_from_points(const std::vector<double>& xyz, const std::vector<double>& normals,
                                            const PointSurfaceOptions& options, const std::string& source);
 
