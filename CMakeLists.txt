@@ -79,7 +79,7 @@ target_compile_definitions(geograd_core PRIVATE GEOGRAD_VERSION="${PROJECT_VERSI
 target_compile_features(geograd_core PUBLIC cxx_std_17)
 target_link_libraries(geograd_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json $<LINK_ONLY:CGAL::CGAL>)
+  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json Spectra::Spectra $<LINK_ONLY:CGAL::CGAL>)
 target_compile_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_FLAGS} PRIVATE ${GEOGRAD_WARNINGS})
 target_link_options(geograd_core PUBLIC ${GEOGRAD_PUBLIC_LINK_FLAGS})
 # FLANN (kd-tree kNN, src/points/knn_kdtree.cpp only): its C++ API is header-only

@@ -8,6 +8,7 @@ set(GEOGRAD_DEPENDENCIES
   "OpenMP"
   "OpenMesh"
   "nlohmann_json 3.10"
+  "Spectra 1.0"  # header-only: the sparse eigensolver of src/spectral/eigenbasis.cpp
   # Last: CGAL's config appends its own Find modules (FindOpenMesh among them)
   # to CMAKE_MODULE_PATH, which must not shadow the finds above.
   "CGAL 5.5")

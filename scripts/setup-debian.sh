@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libopenmesh-dev libcgal-dev libgmp-dev libmpfr-dev libflann-dev liblz4-dev liblzf-dev
+  libspectra-dev                    # the sparse eigensolver (header-only)
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
   libjemalloc2 python3 xz-utils
   strace                            # the kill-at-every-write resume test
