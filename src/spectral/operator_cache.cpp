@@ -53,9 +53,10 @@ struct Reader {
   Eigen::VectorXd vector(const std::string& key, int64_t n) const {
     return Eigen::Map<const Eigen::VectorXd>(get(key, DType::F64, Shape{n}).data<double>(), n);
   }
-  Eigen::MatrixXd rows(const std::string& key, int64_t r, int64_t c) const {
+  // A row-major tensor of `shape` as an r x c matrix.
+  Eigen::MatrixXd rows(const std::string& key, int64_t r, int64_t c, const Shape& shape) const {
     return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        get(key, DType::F64, Shape{r, c}).data<double>(), r, c);
+        get(key, DType::F64, shape).data<double>(), r, c);
   }
   SparseMatrix sparse(const std::string& key, int64_t n) const {
     const int32_t* offsets = get(key + ".row_offsets", DType::I32, Shape{n + 1}).data<int32_t>();
@@ -125,8 +126,8 @@ Operators operators_from_file(const io::TensorFile& file, const io::TriangleSoup
   Operators ops;
   ops.mass = read.vector("mass", nv);
   ops.basis.values = read.vector("evals", k);
-  ops.basis.vectors = read.rows("evecs", nv, k);
-  const Eigen::MatrixXd frames = read.rows("frames", nv, 9);
+  ops.basis.vectors = read.rows("evecs", nv, k, Shape{nv, k});
+  const Eigen::MatrixXd frames = read.rows("frames", nv, 9, Shape{nv, 3, 3});
   ops.frames = {frames.leftCols(3), frames.middleCols(3, 3), frames.rightCols(3)};
   ops.laplacian = read.sparse("L", nv);
   ops.gradient = {read.sparse("gradX", nv), read.sparse("gradY", nv)};
