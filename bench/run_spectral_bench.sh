@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# DiffusionNet's per-mesh precompute, geograd against the reference, on the same
+# 5k-vertex mesh in one run: bench/spectral_bench (spectral::compute_operators, k = 128)
+# and ../shared/bench/peers/bench_diffusionnet.py --mode precompute (get_operators).
+#   bash bench/run_spectral_bench.sh
+# Environment: BUILD_DIR (default build/), PYTHON (default .venv-bench/bin/python beside the
+# repository's root), THREADS (default 2), PEERS (default ../shared/bench/peers), and for the
+# reference DIFFNET_SRC (nmwsharp/diffusion-net/src at b1019b0) and PEER_EXTRA (a site dir
+# with robust_laplacian, potpourri3d, scikit-learn: see the peers' README); without
+# DIFFNET_SRC only geograd runs.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${BUILD_DIR:-$root/build}"
+python="${PYTHON:-$root/.venv-bench/bin/python}"
+threads="${THREADS:-2}"
+peers="${PEERS:-$root/../shared/bench/peers}"
+export GEOGRAD_NUM_THREADS="$threads" OMP_NUM_THREADS="$threads" MKL_NUM_THREADS="$threads"
+lscpu | grep 'Model name'
+mesh="$(mktemp -d)/diffusionnet_5k.obj"
+"$python" "$root/bench/peer/export_diffusionnet_mesh.py" "$peers" "$mesh"
+GEOGRAD_SPECTRAL_MESH="$mesh" "$build/bench/spectral_bench" --benchmark_format=console 2>&1 | grep BM_
+if [ -n "${DIFFNET_SRC:-}" ]; then
+  PYTHONPATH="${PEER_EXTRA:-}" "$python" "$peers/bench_diffusionnet.py" --mode precompute --threads "$threads" --reps "${REPS:-5}"
+fi
+rm -rf "$(dirname "$mesh")"
