@@ -9,13 +9,13 @@
 # with robust_laplacian, potpourri3d, scikit-learn: see the peers' README); without
 # DIFFNET_SRC only geograd runs.
 set -euo pipefail
+threads="${THREADS:-2}"
+export GEOGRAD_NUM_THREADS="$threads" OMP_NUM_THREADS="$threads" MKL_NUM_THREADS="$threads"
+lscpu | grep 'Model name'
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
 python="${PYTHON:-$root/.venv-bench/bin/python}"
-threads="${THREADS:-2}"
 peers="${PEERS:-$root/../shared/bench/peers}"
-export GEOGRAD_NUM_THREADS="$threads" OMP_NUM_THREADS="$threads" MKL_NUM_THREADS="$threads"
-lscpu | grep 'Model name'
 mesh="$(mktemp -d)/diffusionnet_5k.obj"
 "$python" "$root/bench/peer/export_diffusionnet_mesh.py" "$peers" "$mesh"
 GEOGRAD_SPECTRAL_MESH="$mesh" "$build/bench/spectral_bench" --benchmark_format=console 2>&1 | grep BM_
