@@ -64,11 +64,18 @@ TEST(Eigenbasis, EachComponentAddsAZeroEigenvalue) {
   EXPECT_LT((projected - indicator).cwiseAbs().maxCoeff(), 1e-6);
 }
 
-TEST(Eigenbasis, InvariantToRigidMotion) {
+TEST(Eigenbasis, InvariantToRigidMotionAndScaledByOneOverTheSquare) {
   const io::TriangleSoup mesh = testing::torus(16, 10);
   const Eigenbasis a = basis_of(mesh, 12);
   const Eigenbasis b = basis_of(testing::moved(mesh, testing::test_rotation(), Eigen::Vector3d(1, 2, 3)), 12);
   EXPECT_LT((a.values - b.values).cwiseAbs().maxCoeff(), 1e-8 * a.values.maxCoeff());
+  // Twice the size: a quarter of the eigenvalues (but the first, the solve's shift), and
+  // M-orthonormal vectors half as large (the constant one, 1 / sqrt(area), has no
+  // repeated eigenvalue's arbitrary choice in it).
+  const Eigenbasis c = basis_of(testing::moved(mesh, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 2), 12);
+  EXPECT_LT((c.values.tail(11) - a.values.tail(11) / 4).cwiseAbs().maxCoeff(), 1e-6 * a.values.maxCoeff());
+  EXPECT_NEAR(c.vectors.col(0).maxCoeff(), a.vectors.col(0).maxCoeff() / 2, 1e-9);
+  EXPECT_NEAR(a.vectors.col(0).maxCoeff(), 1 / std::sqrt(vertex_areas(mesh).sum()), 1e-9);
 }
 
 // The reference shape's degenerate cases: a zero-area face, a vertex in no face,
