@@ -67,7 +67,8 @@ struct Reader {
     std::vector<Eigen::Triplet<double>> entries;
     entries.reserve(static_cast<size_t>(nnz));
     for (int64_t r = 0; r < n; ++r) {
-      GEOGRAD_CHECK(offsets[r] <= offsets[r + 1], name, ": '", key, "' row offsets decrease at row ", r);
+      GEOGRAD_CHECK(offsets[r] <= offsets[r + 1] && offsets[r + 1] <= nnz, name, ": '", key,
+                    "' row offsets decrease or overrun its entries at row ", r);
       for (int32_t e = offsets[r]; e < offsets[r + 1]; ++e) {
         GEOGRAD_CHECK(columns[e] >= 0 && columns[e] < n, name, ": '", key, "' has column ", columns[e]);
         entries.emplace_back(static_cast<int>(r), columns[e], values[e]);

@@ -68,6 +68,14 @@ TEST(OperatorCache, CorruptTruncatedOrForeignFilesAreRecomputed) {
     expect_same(again.operators, reference);
     EXPECT_TRUE(cached_operators(mesh, kOptions, cache).hit) << "the bad file was replaced";
   }
+  // A well-formed file whose CSR offsets point past the entries (hand-edited).
+  io::TensorFile edited = operators_file(mesh, reference);
+  edited.tensors.at("gradX.row_offsets").data<int32_t>()[1] = 1 << 20;
+  io::write_safetensors(path, edited);
+  const CachedOperators after_edit = cached_operators(mesh, kOptions, cache);
+  EXPECT_FALSE(after_edit.hit);
+  EXPECT_NE(after_edit.reason.find("'gradX' row offsets decrease or overrun its entries at row 0"), std::string::npos)
+      << after_edit.reason;
   // Another mesh's operators under this mesh's name (a hash collision): a miss.
   cached_operators(other, kOptions, cache);
   std::filesystem::copy_file(operator_cache_path(cache, other, kOptions), path,
