@@ -17,12 +17,23 @@ namespace {
 // The reference's constants (diffusion_net.geometry.compute_operators).
 constexpr double kEps = 1e-8;  // diagonal added to L, and the shift sigma
 constexpr int kRetries = 4;    // then eps * 10^n more on the diagonal, n = 1..kRetries
+// Spectra's: relative residual of each Ritz pair, and restarts.
 constexpr double kTolerance = 1e-10;
 constexpr int kMaxIterations = 1000;
+
+using Ldlt = Eigen::SimplicialLDLT<SparseMatrix>;
 
 struct SolveFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// Factorises A - sigma M (A's diagonal is stored: it carries the eps I).
+void factorise_shifted(const SparseMatrix& a, const Eigen::VectorXd& mass, double sigma, Ldlt& ldlt) {
+  SparseMatrix shifted = a;
+  shifted.diagonal() -= sigma * mass;
+  ldlt.compute(shifted);
+  if (ldlt.info() != Eigen::Success) throw SolveFailure("the sparse LDLT factorisation failed (singular matrix)");
+}
 
 // Spectra's shift-invert operation y = (A - sigma M)^{-1} x through a sparse LDLT
 // (Spectra's own SymShiftInvert would use SparseLU).
@@ -32,12 +43,7 @@ class ShiftInvertLdlt {
   ShiftInvertLdlt(const SparseMatrix& a, const Eigen::VectorXd& mass) : a_(a), mass_(mass) {}
   Eigen::Index rows() const { return a_.rows(); }
   Eigen::Index cols() const { return a_.cols(); }
-  void set_shift(double sigma) {
-    SparseMatrix shifted = a_;
-    shifted.diagonal() -= sigma * mass_;  // stored: A carries the eps I diagonal
-    ldlt_.compute(shifted);
-    if (ldlt_.info() != Eigen::Success) throw SolveFailure("the sparse LDLT factorisation failed (singular matrix)");
-  }
+  void set_shift(double sigma) { factorise_shifted(a_, mass_, sigma, ldlt_); }
   void perform_op(const double* in, double* out) const {
     Eigen::Map<Eigen::VectorXd>(out, rows()) = ldlt_.solve(Eigen::Map<const Eigen::VectorXd>(in, rows()));
   }
@@ -45,7 +51,7 @@ class ShiftInvertLdlt {
  private:
   const SparseMatrix& a_;
   const Eigen::VectorXd& mass_;
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt_;
+  Ldlt ldlt_;
 };
 
 // y = M x, M = diag(mass).
@@ -77,10 +83,8 @@ Eigenbasis lanczos(const SparseMatrix& a, const Eigen::VectorXd& mass, int k, Ei
 // How many eigenvalues of (A, M) lie below sigma: by Sylvester's law of inertia, the
 // negative pivots of an LDLT factorisation of A - sigma M.
 Eigen::Index eigenvalues_below(const SparseMatrix& a, const Eigen::VectorXd& mass, double sigma) {
-  SparseMatrix shifted = a;
-  shifted.diagonal() -= sigma * mass;
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt(shifted);
-  if (ldlt.info() != Eigen::Success) throw SolveFailure("the sparse LDLT factorisation of the check failed");
+  Ldlt ldlt;
+  factorise_shifted(a, mass, sigma, ldlt);
   return (ldlt.vectorD().array() < 0).count();
 }
 
