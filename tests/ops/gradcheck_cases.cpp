@@ -34,6 +34,7 @@ const std::vector<GradCase>& op_cases() {
     add_fused_linear_norm_cases(v);
     add_recon_cases(v);
     add_lift_cases(v);
+    add_spectral_cases(v);
     return v;
   }();
   return cases;

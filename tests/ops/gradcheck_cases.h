@@ -37,5 +37,6 @@ void add_points_cases(std::vector<GradCase>& out);  // tests/ops/points_cases.cp
 void add_fused_linear_norm_cases(std::vector<GradCase>& out);  // tests/ops/fused_linear_norm_cases.cpp
 void add_recon_cases(std::vector<GradCase>& out);  // tests/ops/recon_cases.cpp
 void add_lift_cases(std::vector<GradCase>& out);  // tests/ops/lift_cases.cpp
+void add_spectral_cases(std::vector<GradCase>& out);  // tests/ops/spectral_cases.cpp
 
 }  // namespace geograd::testing

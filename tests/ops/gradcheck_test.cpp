@@ -1,5 +1,5 @@
 // Finite-difference gradcheck for every registered op (the ops.def of ops/, mesh/,
-// points/ and recon/). A registered op without a case here fails RegistryIsCovered, so no
+// points/, recon/ and spectral/). A registered op without a case here fails RegistryIsCovered, so no
 // op slips in untested.
 // Composites are checked too, since a composite is only as right as its parts.
 #include <gtest/gtest.h>
@@ -19,6 +19,8 @@
 #include "geograd/recon/inclusion_score.h"
 #include "geograd/recon/triangle_shape.h"
 #include "geograd/recon/lift.h"
+#include "geograd/spectral/sparse_product.h"
+#include "geograd/spectral/spectral_diffusion.h"
 #include "ops/gradcheck_cases.h"
 
 using namespace geograd;
@@ -32,6 +34,7 @@ constexpr const char* registered_op_names[] = {
 #include "geograd/mesh/ops.def"
 #include "geograd/points/ops.def"
 #include "geograd/recon/ops.def"
+#include "geograd/spectral/ops.def"
 #undef GEOGRAD_OP
 };
 constexpr size_t num_registered_ops = std::size(registered_op_names);

@@ -10,7 +10,7 @@
 //     std::vector<Tensor> backward(const Tensor& g, Needs needs);   // one per input
 //   };
 // Every op must be listed in its layer's ops.def (ops/ops.def here, mesh/ops.def,
-// points/ops.def, recon/ops.def); record() refuses one that is not, so the gradcheck test, which
+// points/ops.def, recon/ops.def, spectral/ops.def); record() refuses one that is not, so the gradcheck test, which
 // gathers those lists, sees every op. Forward must save its own output only as
 // out.detach() (the output owns the node: saving it attached is a cycle).
 #include <type_traits>
