@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# DiffusionNet's per-mesh precompute, geograd against the reference, on the same
-# 5k-vertex mesh in one run: bench/spectral_bench (spectral::compute_operators, k = 128)
-# and ../shared/bench/peers/bench_diffusionnet.py --mode precompute (get_operators).
+# DiffusionNet's per-mesh precompute, training step and inference, geograd against the
+# reference, on the same 5k-vertex mesh in one run: bench/spectral_bench
+# (spectral::compute_operators, k = 128; the human_seg network's step and forward) and
+# ../shared/bench/peers/bench_diffusionnet.py --mode precompute|train|infer.
 #   bash bench/run_spectral_bench.sh
 # Environment: BUILD_DIR (default build/), PYTHON (default .venv-bench/bin/python beside the
 # repository's root), THREADS (default 2), PEERS (default ../shared/bench/peers), and for the
@@ -20,6 +21,8 @@ mesh="$(mktemp -d)/diffusionnet_5k.obj"
 "$python" "$root/bench/peer/export_diffusionnet_mesh.py" "$peers" "$mesh"
 GEOGRAD_SPECTRAL_MESH="$mesh" "$build/bench/spectral_bench" --benchmark_format=console 2>&1 | grep BM_
 if [ -n "${DIFFNET_SRC:-}" ]; then
-  PYTHONPATH="${PEER_EXTRA:-}" "$python" "$peers/bench_diffusionnet.py" --mode precompute --threads "$threads" --reps "${REPS:-5}"
+  for mode in precompute train infer; do
+    PYTHONPATH="${PEER_EXTRA:-}" "$python" "$peers/bench_diffusionnet.py" --mode "$mode" --threads "$threads" --reps "${REPS:-5}"
+  done
 fi
 rm -rf "$(dirname "$mesh")"

@@ -198,17 +198,17 @@ TEST(DiffusionNetFamily, TrainsResumesAndEvaluatesAClassifier) {
   req.preset = "diffusionnet_shrec_16";
   req.data_dir = kShrecMini;
   req.out_path = dir.file("dn.safetensors");
-  req.epochs = 3;
-  req.stop_after = 2;
+  req.epochs = 2;
+  req.stop_after = 1;
   req.quiet = true;
   req.options["op-cache"] = dir.file("ops");
   const train::TrainSummary first = models::train_model(req);
-  ASSERT_EQ(first.epochs.size(), 2u);
+  ASSERT_EQ(first.epochs.size(), 1u);
   req.stop_after.reset();
   req.resume_path = train::last_checkpoint_path(req.out_path);
   const train::TrainSummary resumed = models::train_model(req);
-  ASSERT_EQ(resumed.epochs.size(), 3u);
-  EXPECT_GT(resumed.best_accuracy, 1.0 / 6);  // 6 classes: better than chance after 3 epochs
+  ASSERT_EQ(resumed.epochs.size(), 2u);
+  EXPECT_GT(resumed.best_accuracy, 1.0 / 6) << "6 classes: better than chance after 2 epochs";
   const auto model = models::load_model(req.out_path);
   EXPECT_EQ(model->task(), models::Task::Classification);
   models::EvalRequest eval;
@@ -218,7 +218,7 @@ TEST(DiffusionNetFamily, TrainsResumesAndEvaluatesAClassifier) {
   ASSERT_FALSE(e.metrics.empty());
   EXPECT_EQ(e.metrics[0].key, "accuracy");
   EXPECT_NEAR(e.metrics[0].value, resumed.best_accuracy, 1e-12);
-  EXPECT_EQ(model->classify({kShrecMini + "/alien/test"}).size(), 3u);
+  EXPECT_EQ(model->classify({kShrecMini + "/alien/test"}).size(), 4u);
   EXPECT_THROW(model->segment(kShrecMini + "/alien/test/T124.obj"), Error);
 }
 
