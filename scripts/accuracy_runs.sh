@@ -58,6 +58,7 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # meshes lie along z, no training mesh does), which MeshCNN's features do not see
 # but point networks do. -so3-normals: the same with each point's surface normal as
 # three more input channels (`--normals`), as PointNet++'s part segmentation takes them.
+# diffusionnet-*: the DiffusionNet presets (HKS input, 200 epochs, the reference's recipes).
 job_spec() {
   case "$1" in
     meshcnn-shrec16)        echo "geograd shrec_16 shrec_16 1" ;;
@@ -89,6 +90,8 @@ job_spec() {
     pointnet2-seg-human-so3-e100) echo "geograd pointnet2-seg human_seg 0 fp32 100 - --rotate so3" ;;
     dgcnn-seg-human-so3)    echo "geograd dgcnn-seg human_seg 0 fp32 - - --rotate so3" ;;
     pointnet2-seg-human-so3-normals-e100) echo "geograd pointnet2-seg human_seg 0 fp32 100 - --rotate so3 --normals" ;;
+    diffusionnet-shrec16)   echo "geograd diffusionnet_shrec_16 shrec_16 0" ;;
+    diffusionnet-human-seg) echo "geograd diffusionnet_human_seg human_seg 0" ;;
     ref-pointnet-cls-shrec16)  echo "ref pointnet_ft shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16)     echo "ref dgcnn shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16-e60) echo "ref dgcnn shrec_16-cls-1024 0 60" ;;
@@ -100,6 +103,7 @@ job_spec() {
 }
 jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-human-seg-exact-noslide-bf16 meshcnn-coseg-vases-exact meshcnn-coseg-vases-s1 meshcnn-coseg-aliens meshcnn-coseg-aliens-exact meshcnn-coseg-aliens-s1
 pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 dgcnn-cls-shrec16-e60-s3 dgcnn-cls-shrec16-e60-s4 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human pointnet2-seg-human-e100 pointnet2-seg-human-so3-e100 dgcnn-seg-human-so3 pointnet2-seg-human-so3-normals-e100
+diffusionnet-shrec16 diffusionnet-human-seg
 ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-dgcnn-cls-shrec16-e60-s1 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
 
 stop_args=()
