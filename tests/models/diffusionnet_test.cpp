@@ -73,6 +73,19 @@ void expect_network_gradients(const dn::NetworkConfig& c) {
   EXPECT_TRUE(r.ok) << dn::readout_name(c.readout) << ": " << r.message;
 }
 
+// A short run of `preset` on `data`, written into `dir`.
+models::TrainRequest short_run(const std::string& preset, const std::string& data, const geograd::testing::ScratchDir& dir,
+                               int epochs) {
+  models::TrainRequest req;
+  req.preset = preset;
+  req.data_dir = data;
+  req.out_path = dir.file("model.safetensors");
+  req.epochs = epochs;
+  req.quiet = true;
+  req.options["op-cache"] = dir.file("ops");
+  return req;
+}
+
 }  // namespace
 
 TEST(DiffusionNetLayers, GradientFeaturesMatchFiniteDifferences) {
@@ -154,7 +167,12 @@ TEST(DiffusionNetConfig, RoundTripsThroughJsonAndRefusesNonsense) {
   bad.replace(bad.find("\"in_channels\":3"), 15, "\"in_channels\":4");
   EXPECT_THROW(dn::config_from_json(bad), Error);
   EXPECT_THROW(dn::config_from_json("{}"), Error);
-  EXPECT_THROW(dn::find_preset("diffusionnet"), Error);
+  try {
+    dn::find_preset("diffusionnet");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("diffusionnet_shrec_16, diffusionnet_human_seg"), std::string::npos) << e.what();
+  }
 }
 
 TEST(DiffusionNetData, RotatesXyzOnlyWhenAsked) {
@@ -194,14 +212,8 @@ TEST(DiffusionNetData, SegmentationLabelsEveryFace) {
 
 TEST(DiffusionNetFamily, TrainsResumesAndEvaluatesAClassifier) {
   geograd::testing::ScratchDir dir;
-  models::TrainRequest req;
-  req.preset = "diffusionnet_shrec_16";
-  req.data_dir = kShrecMini;
-  req.out_path = dir.file("dn.safetensors");
-  req.epochs = 2;
+  models::TrainRequest req = short_run("diffusionnet_shrec_16", kShrecMini, dir, 2);
   req.stop_after = 1;
-  req.quiet = true;
-  req.options["op-cache"] = dir.file("ops");
   const train::TrainSummary first = models::train_model(req);
   ASSERT_EQ(first.epochs.size(), 1u);
   req.stop_after.reset();
@@ -224,13 +236,7 @@ TEST(DiffusionNetFamily, TrainsResumesAndEvaluatesAClassifier) {
 
 TEST(DiffusionNetFamily, TrainsASegmenterWithFaceAccuracy) {
   geograd::testing::ScratchDir dir;
-  models::TrainRequest req;
-  req.preset = "diffusionnet_human_seg";
-  req.data_dir = kHumanMini;
-  req.out_path = dir.file("seg.safetensors");
-  req.epochs = 1;
-  req.quiet = true;
-  req.options["op-cache"] = dir.file("ops");
+  models::TrainRequest req = short_run("diffusionnet_human_seg", kHumanMini, dir, 1);
   req.options["input"] = std::string("xyz");
   const train::TrainSummary s = models::train_model(req);
   ASSERT_EQ(s.epochs.size(), 1u);

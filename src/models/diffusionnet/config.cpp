@@ -1,8 +1,10 @@
 #include "geograd/models/diffusionnet/config.h"
 
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "geograd/core/error.h"
+#include "geograd/models/find_named.h"
 
 namespace geograd::models::diffusionnet {
 
@@ -57,37 +59,32 @@ ModelConfig config_from_json(const std::string& text) {
   return c;
 }
 
+namespace {
+Preset preset(std::string name, std::string summary, Task task, int64_t width, bool dropout, Readout readout,
+              double label_smoothing) {
+  Preset p;
+  p.name = std::move(name), p.summary = std::move(summary);
+  p.config.task = task;
+  p.config.net.width = width, p.config.net.dropout = dropout, p.config.net.readout = readout;
+  p.recipe.label_smoothing = label_smoothing;
+  return p;
+}
+}  // namespace
+
 const std::vector<Preset>& presets() {
-  static const std::vector<Preset> all = [] {
-    Preset shrec;
-    shrec.name = "diffusionnet_shrec_16";
-    shrec.summary = "DiffusionNet classification, classification_shrec11.py's recipe (width 64, global mean, "
-                    "label smoothing 0.2)";
-    shrec.config.task = Task::Classification;
-    shrec.config.net.width = 64;
-    shrec.config.net.dropout = false;
-    shrec.config.net.readout = Readout::GlobalMean;
-    shrec.recipe.label_smoothing = 0.2;
-    Preset human;
-    human.name = "diffusionnet_human_seg";
-    human.summary = "DiffusionNet per-face segmentation, human_segmentation_original.py's recipe (width 128, "
-                    "dropout, face read-out)";
-    human.config.task = Task::Segmentation;
-    human.config.net.width = 128;
-    human.config.net.dropout = true;
-    human.config.net.readout = Readout::Faces;
-    return std::vector<Preset>{shrec, human};
-  }();
+  static const std::vector<Preset> all = {
+      preset("diffusionnet_shrec_16",
+             "DiffusionNet classification, classification_shrec11.py's recipe (width 64, global mean, label "
+             "smoothing 0.2)",
+             Task::Classification, 64, false, Readout::GlobalMean, 0.2),
+      preset("diffusionnet_human_seg",
+             "DiffusionNet per-face segmentation, human_segmentation_original.py's recipe (width 128, dropout, face "
+             "read-out)",
+             Task::Segmentation, 128, true, Readout::Faces, 0.0),
+  };
   return all;
 }
 
-const Preset& find_preset(const std::string& name) {
-  std::string known;
-  for (const Preset& p : presets()) {
-    if (p.name == name) return p;
-    known += (known.empty() ? "" : ", ") + p.name;
-  }
-  throw Error("unknown DiffusionNet preset '" + name + "' (" + known + ")");
-}
+const Preset& find_preset(const std::string& name) { return find_named(presets(), name, "DiffusionNet preset"); }
 
 }  // namespace geograd::models::diffusionnet

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geograd/core/error.h"
+#include "geograd/models/find_named.h"
 
 namespace geograd::models::meshcnn {
 
@@ -64,14 +65,7 @@ const std::vector<Preset>& presets() {
   return all;
 }
 
-const Preset& find_preset(const std::string& name) {
-  std::string known;
-  for (const Preset& p : presets()) {
-    if (p.name == name) return p;
-    known += (known.empty() ? "" : ", ") + p.name;
-  }
-  throw Error("unknown preset '" + name + "' (known: " + known + ")");
-}
+const Preset& find_preset(const std::string& name) { return find_named(presets(), name, "preset"); }
 
 namespace {
 const char* norm_name(NormKind n) {

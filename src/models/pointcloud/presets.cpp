@@ -1,6 +1,7 @@
 #include "geograd/models/pointcloud/presets.h"
 
 #include "geograd/core/error.h"
+#include "geograd/models/find_named.h"
 #include "geograd/models/pointcloud/config_json.h"
 
 namespace geograd::models::pointcloud {
@@ -141,12 +142,7 @@ Rotation parse_rotation(const std::string& name) {
 }
 
 const PointPreset& find_point_preset(const std::string& name) {
-  std::string known;
-  for (const PointPreset& p : point_presets()) {
-    if (p.name == name) return p;
-    known += (known.empty() ? "" : ", ") + p.name;
-  }
-  throw Error("unknown point-model preset '" + name + "' (known: " + known + ")");
+  return find_named(point_presets(), name, "point-model preset");
 }
 
 }  // namespace geograd::models::pointcloud
