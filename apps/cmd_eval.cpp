@@ -62,7 +62,9 @@ Command add_eval_command(CLI::App& app, const Globals& globals) {
       ->check(CLI::ExistingDirectory);
   sub->add_option("--split", opt->req.split, "Which split")->check(CLI::IsMember({"train", "test"}));
   sub->add_option("--batch", opt->req.batch_size, "Meshes or clouds per batch")->check(number_in(1, std::numeric_limits<double>::infinity()));
-  sub->add_option("--cache", opt->req.cache_dir, "Where packed soft labels are unpacked (default: the system temp dir)");
+  sub->add_option("--cache", opt->req.cache_dir,
+                  "Where packed soft labels are unpacked and DiffusionNet caches operators (default: the system "
+                  "temp dir)");
   sub->add_flag("--per-file", opt->per_file, "Also give each file's result");
   sub->add_flag("--json", opt->json, "Print the result as JSON");
   return {sub, [opt, &globals] {
