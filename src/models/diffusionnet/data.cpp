@@ -73,6 +73,10 @@ MeshExample load_labelled_mesh(const std::string& path, const std::string& eseg_
   return ex;
 }
 
+Dataset list_split(const ModelConfig& config, const std::string& root, const std::string& split) {
+  return config.task == Task::Segmentation ? list_segmentation(root, split) : list_classification(root, split);
+}
+
 std::vector<MeshExample> load_split(const Dataset& listing, const LoadOptions& options) {
   std::vector<MeshExample> out(listing.samples.size());
   const bool seg = options.config.task == Task::Segmentation;

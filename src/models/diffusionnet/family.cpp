@@ -54,8 +54,7 @@ class DiffusionNetCheckpoint final : public Model {
 
   Evaluation evaluate(const EvalRequest& request) override {
     const bool seg = task() == Task::Segmentation;
-    const Dataset listing =
-        seg ? list_segmentation(request.data_dir, request.split) : list_classification(request.data_dir, request.split);
+    const Dataset listing = list_split(model_.config, request.data_dir, request.split);
     GEOGRAD_CHECK(listing.classes == model_.class_names, request.data_dir, " has other classes than the model ", path_,
                   " was trained on");
     GEOGRAD_CHECK(!listing.samples.empty(), request.data_dir, ": the ", request.split, " split has no meshes");

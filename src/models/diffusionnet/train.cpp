@@ -85,10 +85,6 @@ class DiffusionNetTask : public train::Task {
   CrossEntropyOptions ce_;
 };
 
-Dataset list(const Preset& p, const std::string& root, const std::string& split) {
-  return p.config.task == models::Task::Segmentation ? list_segmentation(root, split) : list_classification(root, split);
-}
-
 }  // namespace
 
 train::TrainSummary train_diffusionnet(const TrainRequest& req) {
@@ -102,7 +98,8 @@ train::TrainSummary train_diffusionnet(const TrainRequest& req) {
     GEOGRAD_CHECK(*req.lr > 0, "--lr must be positive, got ", *req.lr);
     preset.recipe.lr = *req.lr;
   }
-  const Dataset train_list = list(preset, req.data_dir, "train"), test_list = list(preset, req.data_dir, "test");
+  const Dataset train_list = list_split(preset.config, req.data_dir, "train");
+  const Dataset test_list = list_split(preset.config, req.data_dir, "test");
   GEOGRAD_CHECK(!train_list.samples.empty(), req.data_dir, ": no training meshes found");
   GEOGRAD_CHECK(train_list.classes == test_list.classes, req.data_dir, ": the train and test splits have other classes");
   GEOGRAD_CHECK(train_list.num_classes() >= 2, req.data_dir, ": ", train_list.num_classes(),

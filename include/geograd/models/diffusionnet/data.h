@@ -47,6 +47,8 @@ MeshExample load_mesh(const std::string& path, const LoadOptions& options);
 // A segmentation mesh and its .eseg file (labels minus offset, in [0, num_classes)).
 MeshExample load_labelled_mesh(const std::string& path, const std::string& eseg_path, int32_t label_offset,
                                int64_t num_classes, const LoadOptions& options);
+// The files of a split ("train" or "test") in the layout of the config's task.
+Dataset list_split(const ModelConfig& config, const std::string& root, const std::string& split);
 // Every sample of a listing, in parallel (the first failing file's error is thrown).
 std::vector<MeshExample> load_split(const Dataset& listing, const LoadOptions& options);
 
