@@ -35,6 +35,7 @@ const std::vector<GradCase>& op_cases() {
     add_recon_cases(v);
     add_lift_cases(v);
     add_spectral_cases(v);
+    add_graph_cases(v);
     return v;
   }();
   return cases;

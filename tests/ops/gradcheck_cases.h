@@ -38,5 +38,6 @@ void add_fused_linear_norm_cases(std::vector<GradCase>& out);  // tests/ops/fuse
 void add_recon_cases(std::vector<GradCase>& out);  // tests/ops/recon_cases.cpp
 void add_lift_cases(std::vector<GradCase>& out);  // tests/ops/lift_cases.cpp
 void add_spectral_cases(std::vector<GradCase>& out);  // tests/ops/spectral_cases.cpp
+void add_graph_cases(std::vector<GradCase>& out);  // tests/ops/graph_cases.cpp
 
 }  // namespace geograd::testing

@@ -1,5 +1,6 @@
 // Finite-difference gradcheck for every registered op (the ops.def of ops/, mesh/,
-// points/, recon/ and spectral/). A registered op without a case here fails RegistryIsCovered, so no
+// points/, recon/, spectral/ and graph/). A registered op without a case here fails RegistryIsCovered,
+// so no
 // op slips in untested.
 // Composites are checked too, since a composite is only as right as its parts.
 #include <gtest/gtest.h>
@@ -10,6 +11,8 @@
 
 #include "geograd/autograd/gradcheck.h"
 #include "geograd/core/random.h"
+#include "geograd/graph/segment_softmax.h"
+#include "geograd/graph/spmm.h"
 #include "geograd/mesh/mesh_conv.h"
 #include "geograd/mesh/mesh_pool.h"
 #include "geograd/ops/fused_linear_norm.h"
@@ -35,6 +38,7 @@ constexpr const char* registered_op_names[] = {
 #include "geograd/points/ops.def"
 #include "geograd/recon/ops.def"
 #include "geograd/spectral/ops.def"
+#include "geograd/graph/ops.def"
 #undef GEOGRAD_OP
 };
 constexpr size_t num_registered_ops = std::size(registered_op_names);
