@@ -1,5 +1,6 @@
 #include "geograd/graph/spmm.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 
 #include "geograd/core/parallel.h"
@@ -9,6 +10,32 @@ namespace ops {
 
 namespace {
 int64_t heads_of(const Tensor& values) { return values.dim() == 2 ? values.size(1) : 1; }
+
+// o[c] = sum over items k in [k0, k1) of weight(k) * src(k)[c] for the blocks of W
+// columns from c on that end by c1; returns where they stop. Each block is summed in
+// an Eigen array of fixed size, which stays in registers (a plain loop over the items
+// lets GCC vectorise across them with gathers instead), and o is written once.
+template <int W, class T, class Src, class Weight>
+int64_t block_sums(T* o, int64_t c, int64_t c1, int64_t k0, int64_t k1, const Src& src, const Weight& weight) {
+  using Block = Eigen::Array<T, W, 1>;
+  for (; c + W <= c1; c += W) {
+    Block acc = Block::Zero();
+    for (int64_t k = k0; k < k1; ++k) acc += weight(k) * Eigen::Map<const Block>(src(k) + c);
+    Eigen::Map<Block>(o + c) = acc;
+  }
+  return c;
+}
+
+// o[c] = sum over items k in [k0, k1) of weight(k) * src(k)[c], for c in [c0, c1):
+// blocks of four AVX registers, then of one, then single columns.
+template <class T, class Src, class Weight>
+void weighted_row_sum(T* o, int64_t c0, int64_t c1, int64_t k0, int64_t k1, const Src& src, const Weight& weight) {
+  constexpr int R = 32 / sizeof(T);
+  int64_t c = block_sums<4 * R>(o, c0, c1, k0, k1, src, weight);
+  c = block_sums<R>(o, c, c1, k0, k1, src, weight);
+  block_sums<1>(o, c, c1, k0, k1, src, weight);
+}
+
 // Rows per task: enough multiply-adds (about 16k) to pay for a thread.
 int64_t row_grain(int64_t edges, int64_t nodes, int64_t features) {
   return std::max<int64_t>(1, 16384 / std::max<int64_t>(1, edges / std::max<int64_t>(nodes, 1) * features));
@@ -33,17 +60,11 @@ Tensor Spmm::forward(const Tensor& v, const Tensor& in) {
     const T *pv = v.data<T>(), *px = in.data<T>();
     T* po = out.data<T>();
     parallel_for(N, row_grain(E, N, F), [&](int64_t i0, int64_t i1) {
-      for (int64_t i = i0; i < i1; ++i) {
-        T* o = po + i * F;
-        std::fill(o, o + F, T(0));
-        for (int32_t e = off[i]; e < off[i + 1]; ++e) {
-          const T* src = px + static_cast<int64_t>(col[e]) * F;
-          for (int64_t h = 0; h < H; ++h) {
-            const T w = pv[e * H + h];
-            for (int64_t c = h * C; c < (h + 1) * C; ++c) o[c] += w * src[c];
-          }
-        }
-      }
+      for (int64_t i = i0; i < i1; ++i)
+        for (int64_t h = 0; h < H; ++h)
+          weighted_row_sum(
+              po + i * F, h * C, (h + 1) * C, off[i], off[i + 1],
+              [&](int64_t e) { return px + static_cast<int64_t>(col[e]) * F; }, [&](int64_t e) { return pv[e * H + h]; });
     });
   });
   return out;
@@ -79,18 +100,12 @@ std::vector<Tensor> Spmm::backward(const Tensor& g, Needs need) {
       const int32_t *toff = a.transpose_offsets().data<int32_t>(), *tent = a.transpose_entries().data<int32_t>(),
                     *row = a.rows().data<int32_t>();
       parallel_for(N, row_grain(E, N, F), [&](int64_t j0, int64_t j1) {
-        for (int64_t j = j0; j < j1; ++j) {
-          T* oj = o + j * F;
-          std::fill(oj, oj + F, T(0));
-          for (int32_t p = toff[j]; p < toff[j + 1]; ++p) {
-            const int64_t e = tent[p];
-            const T* gi = pg + static_cast<int64_t>(row[e]) * F;
-            for (int64_t h = 0; h < H; ++h) {
-              const T w = pv[e * H + h];
-              for (int64_t c = h * C; c < (h + 1) * C; ++c) oj[c] += w * gi[c];
-            }
-          }
-        }
+        for (int64_t j = j0; j < j1; ++j)
+          for (int64_t h = 0; h < H; ++h)
+            weighted_row_sum(
+                o + j * F, h * C, (h + 1) * C, toff[j], toff[j + 1],
+                [&](int64_t p) { return pg + static_cast<int64_t>(row[tent[p]]) * F; },
+                [&](int64_t p) { return pv[tent[p] * H + h]; });
       });
     }
   });

@@ -29,24 +29,11 @@ if not hasattr(torch.jit, "script"):  # torch 2.16 dropped it; PyG 2.8.1 calls i
     torch.jit.script = lambda obj=None, *args, **kwargs: obj
 from torch_geometric.nn import ChebConv, GATConv, GCNConv  # noqa: E402
 
+from meshcnn_reference import read_obj  # noqa: E402  (vertices and faces in file order)
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 OUT = os.path.join(HERE, "data")
 MESH = os.path.join(HERE, "..", "..", "data", "shrec_16_mini", "alien", "test", "T124.obj")
-
-
-def read_obj(path):
-    """Vertices and triangles in file order (the order geograd's reader keeps)."""
-    verts, faces = [], []
-    for line in open(path):
-        p = line.split()
-        if not p:
-            continue
-        if p[0] == "v":
-            verts.append([float(v) for v in p[1:4]])
-        elif p[0] == "f":
-            idx = [int(c.split("/")[0]) - 1 for c in p[1:]]
-            faces += [[idx[0], idx[k], idx[k + 1]] for k in range(1, len(idx) - 1)]
-    return torch.tensor(verts, dtype=torch.float64), faces
 
 
 def vertex_edge_index(faces):
@@ -85,6 +72,7 @@ def make(name, layer, x32, edge_index, gen):
 def main():
     torch.manual_seed(0)
     verts, faces = read_obj(MESH)
+    verts, faces = torch.from_numpy(verts), faces.tolist()
     edge_index = vertex_edge_index(faces)
     gen = torch.Generator().manual_seed(21)
     xyz = verts - verts.mean(0)

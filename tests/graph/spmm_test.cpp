@@ -28,21 +28,28 @@ CsrGraph random_graph(int64_t n, int per_row, uint64_t seed) {
 }
 }  // namespace
 
+// Widths cover every column path of the kernel: blocks of four registers, of one, and
+// single columns, in float32 (8 per register) and float64 (4).
 TEST(Spmm, MatchesTheDenseProductPerHead) {
   manual_seed(1);
   const CsrGraph g = random_graph(30, 5, 2);
-  const int64_t N = 30, E = g.num_edges(), H = 2, C = 3;
-  const Tensor v = Tensor::uniform(Shape{E, H}, -1, 1, DType::F64), x = Tensor::uniform(Shape{N, H * C}, -1, 1, DType::F64);
-  const std::vector<double> out = spmm(g, v, x).to_vector<double>(), px = x.to_vector<double>();
-  for (int64_t h = 0; h < H; ++h) {
-    const std::vector<double> a = dense(g.with_values(v), h);
-    for (int64_t i = 0; i < N; ++i)
-      for (int64_t c = 0; c < C; ++c) {
-        double want = 0;
-        for (int64_t j = 0; j < N; ++j) want += a[i * N + j] * px[j * H * C + h * C + c];
-        EXPECT_NEAR(out[i * H * C + h * C + c], want, 1e-13);
+  const int64_t N = 30, E = g.num_edges();
+  for (DType dt : {DType::F32, DType::F64})
+    for (const auto& [H, C] : {std::pair<int64_t, int64_t>{2, 3}, {2, 20}, {1, 45}, {3, 8}}) {
+      const Tensor v = Tensor::uniform(Shape{E, H}, -1, 1, dt), x = Tensor::uniform(Shape{N, H * C}, -1, 1, dt);
+      const std::vector<double> out = spmm(g, v, x).to(DType::F64).to_vector<double>(),
+                                px = x.to(DType::F64).to_vector<double>();
+      for (int64_t h = 0; h < H; ++h) {
+        const std::vector<double> a = dense(g.with_values(v), h);
+        for (int64_t i = 0; i < N; ++i)
+          for (int64_t c = 0; c < C; ++c) {
+            double want = 0;
+            for (int64_t j = 0; j < N; ++j) want += a[i * N + j] * px[j * H * C + h * C + c];
+            EXPECT_NEAR(out[i * H * C + h * C + c], want, dt == DType::F32 ? 1e-5 : 1e-13)
+                << dtype_name(dt) << " H=" << H << " C=" << C;
+          }
       }
-  }
+    }
 }
 
 TEST(Spmm, WithoutValuesSumsIncomingEdges) {

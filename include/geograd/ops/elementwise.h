@@ -96,7 +96,10 @@ struct Unary {
       const T *px = x.data<T>(), *py = y.data<T>(), *pg = g.data<T>();
       T* po = gx.data<T>();
       parallel_for(x.numel(), kernels::kElementwiseGrain, [&](int64_t b, int64_t e) {
-        for (int64_t i = b; i < e; ++i) po[i] = pg[i] * self.df(px[i], py[i]);
+        for (int64_t i = b; i < e; ++i) {
+          const T d = self.df(px[i], py[i]);  // as a local, GCC 12 vectorizes the loop (relu's branch goes)
+          po[i] = pg[i] * d;
+        }
       });
     });
     return {gx};
