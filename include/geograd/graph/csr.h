@@ -10,6 +10,7 @@
 // one thread: deterministic and free of atomics. The index arrays are immutable and
 // shared between copies; only the optional edge values differ (with_values).
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "geograd/tensor/tensor.h"
