@@ -1,12 +1,15 @@
 // A 3-layer GCN (16 -> 64 -> 64 -> 8, ReLU between) on the vertex graph of a real
 // 10k-vertex mesh (common-3d-test-models' rocker-arm, 10,044 vertices), the
 // workload of issue 21 (bench/peer/bench_gcn_mesh.py times PyG's GCNConv and a
-// torch.sparse.mm CSR version on the same graph, features and labels):
+// torch.sparse.mm CSR version on the same graph, features and labels), or of the
+// mesh file GCN_BENCH_MESH names (run_graph_bench.sh: the icosphere of
+// ../shared/bench/peers/bench_gcn.py, written by trimesh):
 //   gcn3_fwd          forward only (no graph recorded)
 //   gcn3_fwd_bwd      forward + cross-entropy over all vertices + backward,
 //                     A_hat = gcn_norm(graph) computed once (as the torch CSR version)
 //   gcn3_fwd_bwd_norm the same with gcn_norm inside every step (as PyG's GCNConv
 //                     without cached=True)
+#include <cstdlib>
 #include <memory>
 
 #include "bench_util.h"
@@ -24,7 +27,9 @@ using namespace geograd;
 
 const graph::CsrGraph& mesh_graph() {
   static const graph::CsrGraph g = [] {
-    const io::TriangleSoup m = io::read_mesh(std::string(GEOGRAD_SHARED_DATA) + "/common-3d-test-models/data/rocker-arm.obj");
+    const char* path = std::getenv("GCN_BENCH_MESH");
+    const io::TriangleSoup m = io::read_mesh(
+        path && *path ? std::string(path) : std::string(GEOGRAD_SHARED_DATA) + "/common-3d-test-models/data/rocker-arm.obj");
     return graph::mesh_vertex_graph(m.num_vertices(), m.faces);
   }();
   return g;

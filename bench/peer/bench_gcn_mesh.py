@@ -50,9 +50,8 @@ def main():
     setup_threads(a.threads)
     import torch
     import torch.nn as nn
+    import torch_compat  # noqa: F401  (before PyG)
     import torch.nn.functional as F
-    if not hasattr(torch.jit, "script"):  # torch 2.16 dropped it; PyG 2.8.1 calls it at import
-        torch.jit.script = lambda obj=None, *args, **kwargs: obj
     torch.manual_seed(0)
     N, e = vertex_edges(MESH)
     ei = torch.from_numpy(e.T.copy()).long()  # (2, E): source, target
