@@ -40,6 +40,7 @@ TEST(ModelFamilies, EveryPresetBelongsToExactlyOneFamily) {
   }
   EXPECT_EQ(family_of_preset("shrec_16").name, "meshcnn");
   EXPECT_EQ(family_of_preset("dgcnn-cls").name, "pointcloud");
+  EXPECT_EQ(family_of_preset("gcn-seg").name, "meshgraph");
   const std::string e = message_of([] { family_of_preset("meshnet"); });
   EXPECT_TRUE(contains(e, "unknown preset 'meshnet'") && contains(e, "shrec_16") && contains(e, "pointnet2-seg")) << e;
 }

@@ -31,8 +31,8 @@ const std::vector<models::OptionSpec>& train_options() {
       Spec::integer("points", "Point models: points per cloud", 1),
       Spec::integer("k", "Point models (DGCNN): neighbours per point, itself included", 1),
       Spec::text("rotate",
-                 "Point models: rotation augmentation, replacing the preset's: none, up (about y) or so3 (any "
-                 "rotation, for data without a common orientation)",
+                 "Point and mesh-graph models: rotation augmentation, replacing the preset's: none, up (about y) or "
+                 "so3 (any rotation, for data without a common orientation)",
                  {"none", "up", "so3"}),
       Spec::flag("normals",
                  "Point models: each point's unit normal as three more input channels (a mesh's: the normal of the "
