@@ -12,8 +12,8 @@
 # RUNS/JOB.jsonl and continue from RUNS/JOB.pt. A finished job is skipped.
 # Environment: DATA (default ../shared/data), RUNS (default runs/), GEOGRAD
 # (default build/apps/geograd, e.g. from scripts/demo.sh), THREADS (default 1 per
-# job), PARALLEL (jobs at a time, default 1), STOP_AFTER (end each job after this
-# epoch of its schedule), PYTHON and
+# job), NICE (niceness of the geograd jobs, default 19), PARALLEL (jobs at a time,
+# default 1), STOP_AFTER (end each job after this epoch of its schedule), PYTHON and
 # DGCNN_SRC / POINTNET_SRC / POINTNET2_SRC for the reference jobs
 # (bench/peer/setup_point_refs.sh).
 set -euo pipefail
@@ -59,6 +59,9 @@ jemalloc=/usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 # but point networks do. -so3-normals: the same with each point's surface normal as
 # three more input channels (`--normals`), as PointNet++'s part segmentation takes them.
 # diffusionnet-*: the DiffusionNet presets (HKS input, 200 epochs, the reference's recipes).
+# meshgraph-gcn-human-seg-e150: the GCN vertex segmenter (preset gcn-seg, SO(3)
+# rotations) for 150 of its preset's 200 epochs (the step decay does not depend on
+# the length; ~10 s per epoch on one core).
 job_spec() {
   case "$1" in
     meshcnn-shrec16)        echo "geograd shrec_16 shrec_16 1" ;;
@@ -92,6 +95,7 @@ job_spec() {
     pointnet2-seg-human-so3-normals-e100) echo "geograd pointnet2-seg human_seg 0 fp32 100 - --rotate so3 --normals" ;;
     diffusionnet-shrec16)   echo "geograd diffusionnet_shrec_16 shrec_16 0" ;;
     diffusionnet-human-seg) echo "geograd diffusionnet_human_seg human_seg 0" ;;
+    meshgraph-gcn-human-seg-e150) echo "geograd gcn-seg human_seg 0 fp32 150" ;;
     ref-pointnet-cls-shrec16)  echo "ref pointnet_ft shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16)     echo "ref dgcnn shrec_16-cls-1024 0 250" ;;
     ref-dgcnn-cls-shrec16-e60) echo "ref dgcnn shrec_16-cls-1024 0 60" ;;
@@ -104,6 +108,7 @@ job_spec() {
 jobs_list="meshcnn-shrec16 meshcnn-shrec16-bf16 meshcnn-human-seg meshcnn-human-seg-e600-bf16 meshcnn-coseg-vases meshcnn-coseg-chairs meshcnn-coseg-chairs-exact meshcnn-human-seg-exact-bf16 meshcnn-human-seg-exact-noslide-bf16 meshcnn-coseg-vases-exact meshcnn-coseg-vases-s1 meshcnn-coseg-aliens meshcnn-coseg-aliens-exact meshcnn-coseg-aliens-s1
 pointnet-cls-shrec16 dgcnn-cls-shrec16 dgcnn-cls-shrec16-e60 dgcnn-cls-shrec16-e60-s1 dgcnn-cls-shrec16-e60-s2 dgcnn-cls-shrec16-e60-s3 dgcnn-cls-shrec16-e60-s4 pointnet2-cls-shrec16 pointnet2-cls-shrec16-e100 pointnet2-seg-human dgcnn-seg-human pointnet2-seg-human-e100 pointnet2-seg-human-so3-e100 dgcnn-seg-human-so3 pointnet2-seg-human-so3-normals-e100
 diffusionnet-shrec16 diffusionnet-human-seg
+meshgraph-gcn-human-seg-e150
 ref-pointnet-cls-shrec16 ref-dgcnn-cls-shrec16 ref-dgcnn-cls-shrec16-e60 ref-dgcnn-cls-shrec16-e60-s1 ref-pointnet2-cls-shrec16 ref-pointnet2-cls-shrec16-e100"
 
 stop_args=()
@@ -115,7 +120,7 @@ run_geograd() {  # JOB PRESET DATASET SEED [PRECISION [EPOCHS [DECAY [FLAG...]]]
   [ -n "${7:-}" ] && [ "$7" != - ] && epochs+=(--decay-epochs "$7")
   [ -f "$runs/$1.last.safetensors" ] && resume=(--resume "$runs/$1.last.safetensors")
   local status=0
-  nice -n 19 "$geograd" --threads "$threads" "${precision[@]}" train --preset "$2" --data "$data/$3" --out "$out" --seed "$4" "${epochs[@]}" \
+  nice -n "${NICE:-19}" "$geograd" --threads "$threads" "${precision[@]}" train --preset "$2" --data "$data/$3" --out "$out" --seed "$4" "${epochs[@]}" \
     "${flags[@]}" "${resume[@]}" "${stop_args[@]}" 2>> "$runs/$1.log" || status=$?
   if [ "$status" -ne 0 ] && tail -n 1 "$runs/$1.log" | grep -q "nothing to train"; then
     echo "$1: finished earlier" >&2
