@@ -1,6 +1,6 @@
 #pragma once
-// Helpers shared by the io tests: a scratch directory per test, raw file bytes,
-// and an expectation that a call throws IoError naming the file and the problem.
+// Helpers shared by the io tests (and others): a scratch directory per test, raw
+// file bytes, non-empty lines, and an expectation that a call throws IoError naming the file and the problem.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -39,6 +39,14 @@ inline void write_bytes(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   ASSERT_TRUE(out.good()) << "cannot write " << path;
+}
+
+// Lines of a text file that are not empty (e.g. the epochs of a metrics.jsonl).
+inline int count_nonempty_lines(const std::string& path) {
+  std::ifstream in(path);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += !line.empty();
+  return n;
 }
 
 inline std::string read_bytes(const std::string& path) {

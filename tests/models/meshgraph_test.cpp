@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include "geograd/core/error.h"
 #include "geograd/models/family.h"
@@ -44,13 +43,6 @@ TrainRequest mini_request(const ScratchDir& dir, const std::string& preset, int 
   r.options["blocks"] = int64_t{2};
   r.options["rotate"] = std::string("none");
   return r;
-}
-
-int count_lines(const std::string& path) {
-  std::ifstream in(path);
-  int n = 0;
-  for (std::string line; std::getline(in, line);) n += !line.empty();
-  return n;
 }
 
 }  // namespace
@@ -112,7 +104,7 @@ TEST(MeshGraphTrain, LossFallsOnTheHumanSegSubsetAndTheRunsFilesAppear) {
     EXPECT_GT(s.last().test.at(key), 0) << key;
     EXPECT_LE(s.last().test.at(key), 1) << key;
   }
-  EXPECT_EQ(count_lines(train::metrics_path(r.out_path)), 6);
+  EXPECT_EQ(geograd::testing::count_nonempty_lines(train::metrics_path(r.out_path)), 6);
   EXPECT_TRUE(std::filesystem::exists(train::last_checkpoint_path(r.out_path)));
   EXPECT_TRUE(std::filesystem::exists(train::curves_path(r.out_path)));
 }

@@ -58,13 +58,6 @@ models::TrainRequest human_seg_mini_request(const ScratchDir& dir, const std::st
   r.quiet = true;
   return r;
 }
-
-int count_lines(const std::string& path) {
-  std::ifstream in(path);
-  int n = 0;
-  for (std::string line; std::getline(in, line);) n += !line.empty();
-  return n;
-}
 }  // namespace
 
 TEST(PointTrain, TwoEpochsLearnASeparableToySet) {
@@ -95,7 +88,7 @@ TEST(PointTrain, TwoEpochsLearnASeparableToySet) {
 
   EXPECT_TRUE(std::filesystem::exists(train::last_checkpoint_path(req.out_path)));
   EXPECT_TRUE(std::filesystem::exists(train::curves_path(req.out_path)));
-  EXPECT_EQ(count_lines(train::metrics_path(req.out_path)), 2);
+  EXPECT_EQ(geograd::testing::count_nonempty_lines(train::metrics_path(req.out_path)), 2);
   EXPECT_EQ(best.class_names, (std::vector<std::string>{"disc", "line"}));
   EXPECT_EQ(best.preset, "pointnet-cls");
   EXPECT_EQ(best.info.seed, 11u);

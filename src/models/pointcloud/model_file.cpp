@@ -1,6 +1,7 @@
 #include "geograd/models/pointcloud/model_file.h"
 
 #include "geograd/core/error.h"
+#include "geograd/models/checkpoint_config.h"
 #include "geograd/nn/checkpoint.h"
 #include "geograd/models/pointcloud/config_json.h"
 
@@ -8,15 +9,13 @@ namespace geograd::models::pointcloud {
 
 void save_point_model(const std::string& path, const PointModel& model, const std::map<std::string, std::string>& extra,
                       const std::map<std::string, Tensor>& optimizer_state) {
-  io::CheckpointInfo info = model.info;
-  info.architecture = model.config.architecture;
-  info.config_json = to_json(model.config);
-  info.class_names = model.class_names;
-  info.extra["preset"] = model.preset;
-  info.extra["num_points"] = std::to_string(model.config.num_points);
-  info.extra["task"] = task_code(model.config.task);
-  for (const auto& [k, v] : extra) info.extra[k] = v;
-  nn::save_checkpoint(path, *model.net, info, optimizer_state);
+  io::CheckpointInfo base = model.info;
+  base.extra["num_points"] = std::to_string(model.config.num_points);
+  base.extra["task"] = task_code(model.config.task);
+  nn::save_checkpoint(path, *model.net,
+                      checkpoint_info(base, model.config.architecture, to_json(model.config), model.class_names,
+                                      model.preset, extra),
+                      optimizer_state);
 }
 
 PointModel load_point_model(const std::string& path, std::map<std::string, Tensor>* optimizer_state,
@@ -25,20 +24,12 @@ PointModel load_point_model(const std::string& path, std::map<std::string, Tenso
   GEOGRAD_CHECK_AS(IoError, is_point_architecture(info.architecture), path,
                    ": not a point-model checkpoint (architecture '", info.architecture, "')");
   PointModel m;
-  try {
-    m.config = config_from_json(info.config_json);
-  } catch (const Error& e) {
-    throw IoError(path + ": " + e.what());
-  }
-  GEOGRAD_CHECK_AS(IoError, m.config.architecture == info.architecture, path, ": the architecture '",
-                   info.architecture, "' and the config's '", m.config.architecture, "' differ");
-  GEOGRAD_CHECK_AS(IoError, static_cast<int>(info.class_names.size()) == m.config.num_classes, path, ": ",
-                   info.class_names.size(), " class names for ", m.config.num_classes, " classes");
+  m.config = parse_checkpoint_config(path, info, config_from_json);
+  check_checkpoint_metadata(path, info, m.config.architecture, m.config.num_classes);
   m.net = nn::build_for_checkpoint(path, [&] { return build(m.config); });
   m.info = nn::load_checkpoint(path, *m.net, optimizer_state);
   m.class_names = info.class_names;
-  const auto preset = info.extra.find("preset");
-  if (preset != info.extra.end()) m.preset = preset->second;
+  m.preset = preset_of(info);
   return m;
 }
 
