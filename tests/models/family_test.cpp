@@ -26,7 +26,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 }  // namespace
 
 TEST(ModelFamilies, EveryPresetBelongsToExactlyOneFamily) {
-  ASSERT_EQ(families().size(), 3u);
+  ASSERT_EQ(families().size(), 4u);
   std::set<std::string> names, family_names;
   for (const Family* f : families()) {
     EXPECT_TRUE(family_names.insert(f->name).second) << f->name;

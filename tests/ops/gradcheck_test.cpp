@@ -1,7 +1,6 @@
 // Finite-difference gradcheck for every registered op (the ops.def of ops/, mesh/,
-// points/, recon/, spectral/ and graph/). A registered op without a case here fails RegistryIsCovered,
-// so no
-// op slips in untested.
+// points/, recon/, spectral/ and graph/). A registered op without a case here fails
+// RegistryIsCovered, so no op slips in untested.
 // Composites are checked too, since a composite is only as right as its parts.
 #include <gtest/gtest.h>
 
