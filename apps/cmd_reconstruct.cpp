@@ -6,7 +6,8 @@
 //            dsr's failed charts listed
 //   a cloud: cleaned, given oriented normals and meshed (recon/point_surface.h):
 //            [--normals keep|estimate] [--outliers P] [--grid-cell L] [--neighbours K],
-//            dsr: [--vertices N] [--steps K] [--seed S]
+//            dsr: [--vertices N] [--steps K] [--seed S]; sdf, occupancy: [--steps K]
+//            [--seed S] [--resolution R] [--width W] [--batch B], the fit in the summary
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -125,6 +126,22 @@ Surface cloud_surface(const io::PointCloud& cloud, const recon::PointSurfaceOpti
                {"warnings", warnings}};
   s.origin = "from " + std::to_string(r.used_points) + " of " + std::to_string(r.input_points) + " points, normals " +
              s.details["normals"].get<std::string>();
+  if (recon::surface_method_is_learned(options.method)) {
+    const recon::NeuralSurfaceOptions& n = options.neural;
+    const int steps = options.steps > 0 ? options.steps : n.steps;
+    const json fit = {{"steps", steps},
+                      {"batch", n.batch},
+                      {"resolution", n.resolution},
+                      {"seed", options.seed},
+                      {"parameters", r.parameters},
+                      {"samples", r.field_samples},
+                      {"loss", r.fit_loss}};
+    for (auto& [k, v] : fit.items()) s.details[k] = v;
+    char line[120];
+    std::snprintf(line, sizeof line, ", %lld parameters, %d steps to loss %.5f, grid %d^3",
+                  static_cast<long long>(r.parameters), steps, r.fit_loss, n.resolution);
+    s.origin += line;
+  }
   return s;
 }
 
@@ -146,15 +163,18 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
       ->required()
       ->check(output_named(".ply", true) | output_named(".obj", true));
   std::vector<std::string> names;
+  std::string cloud_methods;
   for (const auto& [name, method] : recon::remesh_methods()) names.push_back(name);
-  for (const auto& [name, method] : recon::surface_methods()) names.push_back(name);
+  for (const auto& [name, method] : recon::surface_methods())
+    names.push_back(name), cloud_methods += (cloud_methods.empty() ? "" : ", ") + name;
   sub->add_option("--method", opt->method,
                   "A mesh: isotropic (CGAL's isotropic remeshing, the baseline; default) or dsr (differentiable surface "
                   "triangulation, chart by chart). A cloud: poisson (CGAL's Poisson reconstruction, watertight; "
-                  "default), afront (CGAL's advancing front, through the points) or dsr (Poisson's surface remeshed "
-                  "by dsr)")
+                  "default), afront (CGAL's advancing front, through the points), dsr (Poisson's surface remeshed "
+                  "by dsr), sdf (DeepSDF's decoder fitted to the cloud's signed distances, marching cubes at level 0) "
+                  "or occupancy (an occupancy network's decoder under cross-entropy, marching cubes at 0.5)")
       ->check(CLI::IsMember(names));
-  std::vector<CLI::Option*> mesh_only, cloud_only;
+  std::vector<CLI::Option*> mesh_only, cloud_only, learned_only;
   CLI::Option* edge = sub->add_option("--target-edge", opt->remesh.target_edge, "Mesh: target edge length")
                           ->check(positive_number());
   mesh_only.push_back(edge);
@@ -175,8 +195,20 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
                                       "as features (default 60; 180: none)")
                           ->check(number_in(0, 180)));
   sub->add_option("--steps", opt->remesh.steps,
-                  "isotropic: remeshing rounds (default 5); dsr: optimisation steps per chart (default 300)")
+                  "isotropic: remeshing rounds (default 5); dsr: optimisation steps per chart (default 300); sdf, "
+                  "occupancy: training steps (default 1000)")
       ->check(number_in(1, 100000));
+  learned_only.push_back(sub->add_option("--resolution", opt->cloud.neural.resolution,
+                                         "Cloud, sdf and occupancy: marching-cubes grid points per axis over the "
+                                         "normalised cloud's box (default 128)")
+                             ->check(number_in(8, 1024)));
+  learned_only.push_back(sub->add_option("--width", opt->cloud.neural.width,
+                                         "Cloud, sdf and occupancy: hidden width of the network (default: the "
+                                         "paper's, 512 for sdf, 256 for occupancy)")
+                             ->check(number_in(8, 4096)));
+  learned_only.push_back(sub->add_option("--batch", opt->cloud.neural.batch,
+                                         "Cloud, sdf and occupancy: samples per training step (default 16384)")
+                             ->check(number_in(1, 1 << 22)));
   sub->add_option("--seed", opt->remesh.seed, "Seed, for methods that draw random numbers (default 0)")
       ->check(seed_value());
   cloud_only.push_back(sub->add_option("--normals", opt->normals,
@@ -194,13 +226,17 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
                                        "Cloud: neighbours for normal estimation and orientation (default 18)")
                            ->check(number_in(6, 1000)));
   sub->add_flag("--json", opt->json, "Print the summary as JSON");
-  return {sub, [opt, mesh_only, cloud_only, &globals] {
+  return {sub, [opt, mesh_only, cloud_only, learned_only, cloud_methods, &globals] {
             check_not_input(opt->out, {opt->input});
             const io::PointCloud input = io::read_point_cloud(opt->input);
             const bool mesh = input.is_mesh();
             for (CLI::Option* o : mesh ? cloud_only : mesh_only)
               GEOGRAD_CHECK(o->count() == 0, opt->input, ": ", o->get_name(), " is for ", mesh ? "point clouds" : "meshes",
                             ", and this file is a ", mesh ? "mesh" : "point cloud");
+            if (mesh)
+              for (CLI::Option* o : learned_only)
+                GEOGRAD_CHECK(o->count() == 0, opt->input, ": ", o->get_name(), " is for point clouds, and this file "
+                              "is a mesh");
             if (mesh) {
               warn(globals, input.mesh.warnings);
               opt->remesh.method = recon::RemeshMethod::Isotropic;
@@ -219,7 +255,11 @@ Command add_reconstruct_command(CLI::App& app, const Globals& globals) {
             for (const auto& [name, method] : recon::surface_methods())
               if (name == opt->method) opt->cloud.method = method, known = true;
             GEOGRAD_CHECK(known, opt->input, ": --method ", opt->method, " remeshes meshes, and this file is a point "
-                          "cloud (for clouds: poisson, afront, dsr)");
+                          "cloud (for clouds: ", cloud_methods, ")");
+            if (!recon::surface_method_is_learned(opt->cloud.method))
+              for (CLI::Option* o : learned_only)
+                GEOGRAD_CHECK(o->count() == 0, opt->input, ": ", o->get_name(), " is for the learned methods (sdf, "
+                              "occupancy), not ", recon::surface_method_name(opt->cloud.method));
             opt->cloud.target_vertices = opt->remesh.target_vertices;
             opt->cloud.steps = opt->remesh.steps;
             opt->cloud.seed = opt->remesh.seed;

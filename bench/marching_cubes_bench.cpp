@@ -25,8 +25,7 @@ geograd::recon::ScalarGrid sphere_grid(int64_t n) {
   return g;
 }
 
-void BM_MarchingCubesSphere(benchmark::State& state) {
-  const geograd::recon::ScalarGrid g = sphere_grid(state.range(0));
+void run(benchmark::State& state, const geograd::recon::ScalarGrid& g) {
   int64_t faces = 0;
   for (auto _ : state) {
     const geograd::recon::IsoSurface m = geograd::recon::marching_cubes(g, 0);
@@ -35,20 +34,16 @@ void BM_MarchingCubesSphere(benchmark::State& state) {
   }
   state.counters["faces"] = static_cast<double>(faces);
 }
+
+void BM_MarchingCubesSphere(benchmark::State& state) { run(state, sphere_grid(state.range(0))); }
 BENCHMARK(BM_MarchingCubesSphere)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Uniform noise: nearly every cube active, many of them ambiguous.
 void BM_MarchingCubesNoise(benchmark::State& state) {
-  const int64_t n = state.range(0);
-  geograd::recon::ScalarGrid g = sphere_grid(n);
+  geograd::recon::ScalarGrid g = sphere_grid(state.range(0));
   geograd::Rng rng(1);
   for (float& v : g.values) v = static_cast<float>(rng.uniform(-1, 1));
-  int64_t faces = 0;
-  for (auto _ : state) {
-    const geograd::recon::IsoSurface m = geograd::recon::marching_cubes(g, 0);
-    faces = m.num_faces();
-    benchmark::DoNotOptimize(m.faces.data());
-  }
-  state.counters["faces"] = static_cast<double>(faces);
+  run(state, g);
 }
 BENCHMARK(BM_MarchingCubesNoise)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->UseRealTime();
 

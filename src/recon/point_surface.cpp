@@ -14,6 +14,7 @@ namespace {
 
 constexpr int64_t kMinPoints = 10;
 constexpr int kSpacingNeighbours = 6;
+constexpr double kSparseVoxels = 4;  // learned: a mean spacing beyond this many voxels is warned about
 
 using Clock = std::chrono::steady_clock;
 
@@ -42,6 +43,28 @@ void refine(PointSurfaceResult& r, const PointSurfaceOptions& o, const std::stri
   r.warnings.insert(r.warnings.end(), m.warnings.begin(), m.warnings.end());
 }
 
+// Sdf, Occupancy: a network fitted to the prepared cloud, meshed by marching cubes.
+void fit(PointSurfaceResult& r, const std::vector<double>& xyz, const std::vector<double>& normals,
+         const PointSurfaceOptions& o, const std::string& source) {
+  NeuralSurfaceOptions n = o.neural;
+  if (o.steps > 0) n.steps = o.steps;
+  n.seed = o.seed;
+  n.progress = o.progress;
+  const NeuralField field = o.method == SurfaceMethod::Sdf ? NeuralField::SignedDistance : NeuralField::Occupancy;
+  NeuralSurfaceResult f = fit_neural_surface(field, xyz, normals, n, source);
+  r.vertices = std::move(f.vertices);
+  r.faces = std::move(f.faces);
+  r.stages.insert(r.stages.end(), f.stages.begin(), f.stages.end());
+  r.fit_loss = f.loss;
+  r.parameters = f.parameters;
+  r.field_samples = f.samples;
+  if (r.spacing > kSparseVoxels * f.voxel)
+    r.warnings.push_back("the cloud is sparse for a grid of " + std::to_string(n.resolution) +
+                         " points per axis: its points are " + std::to_string(r.spacing / f.voxel) +
+                         " voxels apart on average (the surface between them is the network's guess; a lower "
+                         "--resolution gives a coarser but no less faithful mesh)");
+}
+
 }  // namespace
 
 const std::vector<std::pair<std::string, SurfaceMethod>>& surface_methods() {
@@ -49,6 +72,8 @@ const std::vector<std::pair<std::string, SurfaceMethod>>& surface_methods() {
       {"poisson", SurfaceMethod::Poisson},
       {"afront", SurfaceMethod::AdvancingFront},
       {"dsr", SurfaceMethod::Dsr},
+      {"sdf", SurfaceMethod::Sdf},
+      {"occupancy", SurfaceMethod::Occupancy},
   };
   return methods;
 }
@@ -60,6 +85,10 @@ const std::string& surface_method_name(SurfaceMethod method) {
   return surface_methods().front().first;  // not reached
 }
 
+bool surface_method_is_learned(SurfaceMethod method) {
+  return method == SurfaceMethod::Sdf || method == SurfaceMethod::Occupancy;
+}
+
 PointSurfaceResult reconstruct_from_points(const std::vector<double>& xyz_in, const std::vector<double>& normals_in,
                                            const PointSurfaceOptions& o, const std::string& source) {
   GEOGRAD_CHECK(std::isfinite(o.outlier_percent) && o.outlier_percent >= 0 && o.outlier_percent < 50, source,
@@ -68,9 +97,13 @@ PointSurfaceResult reconstruct_from_points(const std::vector<double>& xyz_in, co
                 " is not a length (0 for no simplification)");
   GEOGRAD_CHECK(o.normal_neighbours >= 6 && o.normal_neighbours <= 1000, source, ": reconstruct: ",
                 o.normal_neighbours, " normal neighbours (give 6 to 1000)");
-  GEOGRAD_CHECK(o.method == SurfaceMethod::Dsr || (o.target_vertices == 0 && o.steps == 0), source,
-                ": reconstruct: a vertex count and steps are for dsr; ", surface_method_name(o.method),
-                " meshes at the cloud's own spacing");
+  GEOGRAD_CHECK(o.method == SurfaceMethod::Dsr || o.target_vertices == 0, source,
+                ": reconstruct: vertex counts are for dsr; ", surface_method_name(o.method),
+                surface_method_is_learned(o.method) ? " meshes at its grid's resolution"
+                                                    : " meshes at the cloud's own spacing");
+  GEOGRAD_CHECK(o.method == SurfaceMethod::Dsr || surface_method_is_learned(o.method) || o.steps == 0, source,
+                ": reconstruct: steps are for dsr, sdf and occupancy; ", surface_method_name(o.method),
+                " takes none");
   GEOGRAD_CHECK(o.target_vertices >= 0 && o.steps >= 0, source, ": reconstruct: ", o.target_vertices,
                 " vertices and ", o.steps, " steps (0 for the defaults)");
   GEOGRAD_CHECK(xyz_in.size() % 3 == 0 && (normals_in.empty() || normals_in.size() == xyz_in.size()), source,
@@ -109,6 +142,10 @@ PointSurfaceResult reconstruct_from_points(const std::vector<double>& xyz_in, co
   GEOGRAD_CHECK(r.used_points >= kMinPoints, source, ": ", r.used_points,
                 " points with oriented normals; a surface needs at least ", kMinPoints);
   r.spacing = cgal::average_spacing(xyz, kSpacingNeighbours);
+  if (surface_method_is_learned(o.method)) {
+    fit(r, xyz, normals, o, source);
+    return r;
+  }
   bool found = false;
   stage("surface", [&] {
     found = o.method == SurfaceMethod::AdvancingFront ? cgal::advancing_front_surface(xyz, r.vertices, r.faces)

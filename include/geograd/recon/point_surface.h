@@ -23,22 +23,30 @@
 //                    triangulation (recon/remesh.h, RemeshMethod::Dsr) at
 //                    `target_vertices` (0: as many as Poisson's mesh has): the same
 //                    surface with well-shaped triangles, stages of both
+//   Sdf, Occupancy   learned implicit surfaces (recon/neural_surface.h): DeepSDF's
+//                    decoder on signed distances along the oriented normals, or an
+//                    occupancy network's on inside / outside labels, fitted to this
+//                    one cloud and meshed by marching cubes; closed
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "geograd/recon/neural_surface.h"
 #include "geograd/recon/remesh.h"
 
 namespace geograd::recon {
 
-enum class SurfaceMethod { Poisson, AdvancingFront, Dsr };
+enum class SurfaceMethod { Poisson, AdvancingFront, Dsr, Sdf, Occupancy };
 enum class NormalPolicy { Estimate, Keep };
 
-// Every method by its command-line name ("poisson", "afront", "dsr"): the one list the CLI reads.
+// Every method by its command-line name ("poisson", "afront", "dsr", "sdf", "occupancy"):
+// the one list the CLI reads.
 const std::vector<std::pair<std::string, SurfaceMethod>>& surface_methods();
 const std::string& surface_method_name(SurfaceMethod method);
+// Whether the method fits a network (Sdf, Occupancy: it reads PointSurfaceOptions::neural).
+bool surface_method_is_learned(SurfaceMethod method);
 
 struct PointSurfaceOptions {
   SurfaceMethod method = SurfaceMethod::Poisson;
@@ -47,9 +55,11 @@ struct PointSurfaceOptions {
   double grid_cell = 0;        // >= 0; 0: no simplification
   int normal_neighbours = 18;  // in [6, 1000]
   int64_t target_vertices = 0; // Dsr: about this many vertices (0: Poisson's count)
-  int steps = 0;               // Dsr: Adam steps per chart (0: its default)
-  uint64_t seed = 0;           // Dsr
-  std::function<void(const std::string&)> progress;  // Dsr: a line per chart; may be empty
+  int steps = 0;               // Dsr: Adam steps per chart; learned: training steps (0: the default)
+  uint64_t seed = 0;           // Dsr, learned
+  std::function<void(const std::string&)> progress;  // Dsr: a line per chart; learned: per step; may be empty
+  // Learned methods: the fit and the grid (its steps, seed and progress come from the fields above).
+  NeuralSurfaceOptions neural;
 };
 
 struct PointSurfaceResult {
@@ -58,7 +68,10 @@ struct PointSurfaceResult {
   int64_t input_points = 0, outliers = 0, simplified = 0, unoriented = 0;  // removed at each stage
   int64_t used_points = 0;            // what the surface was made from
   double spacing = 0;                 // mean distance to the 6 nearest neighbours, after preparation
-  std::vector<RemeshStage> stages;    // "outliers", "simplify", "normals", "surface" (Dsr: then the remesh's)
+  std::vector<RemeshStage> stages;    // "outliers", "simplify", "normals", "surface" (Dsr: then the remesh's;
+                                      // learned: "samples", "fit", "field", "marching_cubes" instead of "surface")
+  double fit_loss = 0;                // learned: the loss at the end of the fit
+  int64_t parameters = 0, field_samples = 0;  // learned: the network's size, its training samples
   std::vector<std::string> warnings;
 
   int64_t num_vertices() const { return static_cast<int64_t>(vertices.size() / 3); }
@@ -68,7 +81,7 @@ struct PointSurfaceResult {
 // xyz: N x 3; normals: N x 3 or empty. Errors (geograd::Error naming `source`):
 // options out of range, non-finite coordinates, fewer than 10 points (before or
 // after preparation), Keep without normals, a reconstruction that gives no surface,
-// target_vertices or steps for a method other than Dsr.
+// target_vertices for a method other than Dsr, steps for Poisson or AdvancingFront.
 PointSurfaceResult reconstruct_from_points(const std::vector<double>& xyz, const std::vector<double>& normals,
                                            const PointSurfaceOptions& options, const std::string& source);
 
