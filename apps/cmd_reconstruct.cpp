@@ -129,12 +129,8 @@ Surface cloud_surface(const io::PointCloud& cloud, const recon::PointSurfaceOpti
   if (recon::surface_method_is_learned(options.method)) {
     const recon::NeuralSurfaceOptions& n = options.neural;
     const int steps = options.steps > 0 ? options.steps : n.steps;
-    const json fit = {{"steps", steps},
-                      {"batch", n.batch},
-                      {"resolution", n.resolution},
-                      {"seed", options.seed},
-                      {"parameters", r.parameters},
-                      {"samples", r.field_samples},
+    const json fit = {{"steps", steps},           {"batch", n.batch},          {"resolution", n.resolution},
+                      {"seed", options.seed},     {"parameters", r.parameters}, {"samples", r.field_samples},
                       {"loss", r.fit_loss}};
     for (auto& [k, v] : fit.items()) s.details[k] = v;
     char line[120];

@@ -12,12 +12,9 @@
 # --resolution 128"), THREADS (default 2).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${BUILD_DIR:-$root/build}"
-python="${PYTHON:-/work/venv-peer/bin/python}"
-out="${OUT:-/tmp/neural_surface_bench}"
+build="${BUILD_DIR:-$root/build}" python="${PYTHON:-/work/venv-peer/bin/python}" out="${OUT:-/tmp/neural_surface_bench}"
 learned="${LEARNED_FLAGS:---width 128 --batch 4096 --steps 1000 --resolution 128}"
-threads="${THREADS:-2}"
-export GEOGRAD_NUM_THREADS="$threads" OMP_NUM_THREADS="$threads"
+export GEOGRAD_NUM_THREADS="${THREADS:-2}" OMP_NUM_THREADS="${THREADS:-2}"
 data="$root/../shared/data/libigl-tutorial-data"
 meshes=("$@")
 [ ${#meshes[@]} -gt 0 ] || meshes=("$data/bunny.off" "$data/fertility.off")
