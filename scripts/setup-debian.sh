@@ -12,6 +12,7 @@ packages=(
   strace                            # the kill-at-every-write resume test
   libusb-1.0-0                      # open3d-cpu's wheel links it (the reconstruction peers, bench/peer/)
   clang-14 libfuzzer-14-dev lld-14  # the fuzz/ harnesses (scripts/fuzz.sh)
+  libclang-rt-14-dev                # their sanitizer and fuzzer runtimes (only recommended by clang-14)
 )
 
 missing=()
