@@ -210,7 +210,12 @@ void parse_ascii(std::string_view bytes, const std::string& path, const Header& 
         } else {
           if (!std::isfinite(v) || v != std::floor(v))
             fail(path, "line ", n, ": '", token, "' is not an integer (field ", f.name, " has TYPE ", f.type, ")");
-          const uint64_t bits = static_cast<uint64_t>(static_cast<int64_t>(v));
+          // Its bits must fit the field: a signed field takes negative values, and
+          // either kind any value its SIZE holds as unsigned (a packed colour).
+          const double span = std::ldexp(1.0, 8 * f.size);
+          if (!(v >= (f.type == 'I' ? -span / 2 : 0) && v < span))
+            fail(path, "line ", n, ": ", token, " does not fit field ", f.name, " (TYPE ", f.type, " SIZE ", f.size, ")");
+          const uint64_t bits = v < 0 ? static_cast<uint64_t>(static_cast<int64_t>(v)) : static_cast<uint64_t>(v);
           std::memcpy(p, &bits, static_cast<size_t>(f.size));  // little endian: the low bytes
         }
         ++got;

@@ -74,6 +74,8 @@ TEST(PcdIo, BrokenFilesNameTheFileAndTheProblem) {
       {"no_data_line.pcd", {"no_data_line.pcd", "before its DATA line"}},
       {"all_nan.pcd", {"all_nan.pcd", "no point with finite coordinates", "2 skipped"}},
       {"bad_type.pcd", {"bad_type.pcd", "TYPE 'Q'"}},
+      {"rgb_out_of_range.pcd", {"rgb_out_of_range.pcd", "line 12", "does not fit field rgb (TYPE U SIZE 4)"}},
+      {"negative_unsigned.pcd", {"negative_unsigned.pcd", "line 11", "-1 does not fit field label (TYPE U SIZE 1)"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.file);

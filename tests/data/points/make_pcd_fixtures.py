@@ -75,3 +75,8 @@ open("all_nan.pcd", "wb").write(b"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F 
                                 b"HEIGHT 1\nPOINTS 2\nDATA ascii\nnan nan nan\nnan 1 2\n")
 open("bad_type.pcd", "wb").write(b"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F Q F\nCOUNT 1 1 1\nWIDTH 1\n"
                                  b"HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n")
+open("rgb_out_of_range.pcd", "wb").write(b"VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n"
+                                        b"WIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0 255\n1 0 0 65280\n"
+                                        b"0 1 0 1671168088888888888888888888888888888888888888\n")  # found by fuzz_pcd
+open("negative_unsigned.pcd", "wb").write(b"VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 1\nTYPE F F F U\n"
+                                         b"COUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0 3\n1 0 0 -1\n")
